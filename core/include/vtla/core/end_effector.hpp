@@ -1,0 +1,41 @@
+#pragma once
+// EndEffector: the action space of a robot's tool and its meaning. It encodes proprioception,
+// decodes (unnormalised) action chunks into clamped robot commands, and owns the arm's kinematic
+// chain (FK/IK) from the URDF. No LibTorch in this interface: it is also used in control loops.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "vtla/core/export.hpp"
+#include "vtla/core/kinematics.hpp"
+#include "vtla/core/robot_types.hpp"
+
+namespace vtla {
+
+class VTLA_CORE_API EndEffector {
+ public:
+  static constexpr const char* kKind = "end_effector";
+  virtual ~EndEffector();
+
+  virtual const ActionSpace& action_space() const = 0;
+  virtual int state_dim() const = 0;
+  virtual std::vector<std::string> state_names() const = 0;
+  // Proprioception vector for the policy (EEF pose + fingers, or joints; see the plugin's `state`).
+  virtual Eigen::VectorXd encode_state(const RobotState& state) const = 0;
+  // actions: H x dim, unnormalised. Rejects NaN/Inf with an Error naming step and dimension.
+  // Relative parts integrate from `current` (the state when the chunk was predicted).
+  virtual std::vector<EffectorCommand> decode(const Eigen::MatrixXd& actions, const RobotState& current) const = 0;
+  // One action that decode() would turn into `target` from `reference` (used to record demos).
+  virtual Eigen::VectorXd encode_action(const EffectorCommand& target, const RobotState& reference) const = 0;
+
+  virtual const RobotModel& model() const = 0;
+  virtual const KinematicChain& arm_chain() const = 0;
+  virtual std::vector<std::string> effector_joint_names() const = 0;
+  // Tool pose of a state by FK over the arm chain.
+  virtual Eigen::Isometry3d tool_pose(const RobotState& state) const = 0;
+  virtual std::string summary() const = 0;  // one line for `vtla inspect`
+};
+
+}  // namespace vtla

@@ -1,0 +1,53 @@
+#pragma once
+// vtla::Module: the base of every neural plugin object. It is a torch::nn::Module (so
+// parameters, buffers, submodules and train()/eval() are LibTorch's) plus what the SDK needs on
+// top: flat state dicts, strict loading with shape errors that name the key, dtype conversion
+// to the module's dtype on load, and parameter counting that works on the `meta` device.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <torch/nn/module.h>
+#include <torch/types.h>
+
+#include "vtla/core/export.hpp"
+
+namespace vtla {
+
+// How plugin objects allocate: dtype/device for parameters (kMeta to count without allocating),
+// whether to randomly initialise, and the seed for that initialisation.
+struct VTLA_CORE_API BuildOptions {
+  torch::TensorOptions tensor_options = torch::TensorOptions().dtype(torch::kFloat32);
+  bool random_init = true;
+  uint64_t seed = 0;
+};
+
+using TensorMap = std::map<std::string, torch::Tensor>;
+
+struct VTLA_CORE_API LoadReport {
+  std::vector<std::string> loaded;
+  std::vector<std::string> missing;     // in the module, not in the source
+  std::vector<std::string> unexpected;  // in the source, not in the module
+};
+
+class VTLA_CORE_API Module : public torch::nn::Module {
+ public:
+  explicit Module(std::string name = "Module");
+  ~Module() override;
+
+  // Parameters and buffers under their dotted names ("blocks.0.attn.qkv.weight").
+  TensorMap state_dict() const;
+  // Copies tensors in (no autograd), converting dtype to each parameter's dtype. A shape mismatch
+  // is an Error naming the key and both shapes. With strict, missing or unexpected keys are an
+  // Error listing them (first few); without, they are reported.
+  LoadReport load_state_dict(const TensorMap& tensors, bool strict = true);
+
+  int64_t parameter_count(bool trainable_only = false) const;  // works on meta tensors
+  bool is_training() const { return is_training_impl(); }
+
+ private:
+  bool is_training_impl() const;
+};
+
+}  // namespace vtla

@@ -1,0 +1,13 @@
+# libvtla: the public facade (composition, inspection, ...) that apps and third parties use.
+file(GLOB_RECURSE VTLA_SDK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(vtla SHARED ${VTLA_SDK_SOURCES})
+add_library(vtla::vtla ALIAS vtla)
+set_target_properties(vtla PROPERTIES EXPORT_NAME vtla OUTPUT_NAME vtla
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(vtla PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(vtla PRIVATE VTLA_SDK_BUILDING)
+target_link_libraries(vtla PUBLIC vtla::core PRIVATE yaml-cpp)
+install(TARGETS vtla EXPORT VtlaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

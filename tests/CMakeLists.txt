@@ -1,0 +1,30 @@
+# Tests: unit/ (one executable per area), plugins/ (loader tests with deliberately broken plugins),
+# integration/ (the CLI end to end). Fixtures live in fixtures/ with the scripts that regenerate them.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(VTLA_FIXTURES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
+set(VTLA_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+
+# vtla_add_test(<name> SOURCES <src>... [LINK <targets>...])
+function(vtla_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE vtla::core GTest::gtest GTest::gtest_main ${ARG_LINK})
+  target_compile_definitions(${name} PRIVATE
+    VTLA_FIXTURES_DIR="${VTLA_FIXTURES_DIR}" VTLA_SOURCE_DIR="${VTLA_SOURCE_DIR}"
+    VTLA_BINARY_DIR="${CMAKE_BINARY_DIR}" VTLA_PLUGIN_DIR="${VTLA_PLUGIN_OUTPUT_DIR}")
+  set_target_properties(${name} PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=")
+endfunction()
+
+foreach(area core config safetensors kinematics effectors)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/CMakeLists.txt)
+    add_subdirectory(unit/${area})
+  endif()
+endforeach()
+foreach(dir plugins integration)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
