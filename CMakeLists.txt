@@ -65,7 +65,9 @@ endif()
 
 # Installed SDK: headers, libvtla_core, libvtla, plugins, the CMake package for out-of-tree users.
 include(CMakePackageConfigHelpers)
-install(EXPORT VtlaTargets NAMESPACE vtla:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtla)
+if(TARGET vtla_core)
+  install(EXPORT VtlaTargets NAMESPACE vtla:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtla)
+endif()
 configure_package_config_file(cmake/VtlaConfig.cmake.in ${CMAKE_BINARY_DIR}/VtlaConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtla)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/VtlaConfigVersion.cmake COMPATIBILITY SameMinorVersion)

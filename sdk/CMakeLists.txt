@@ -1,5 +1,8 @@
 # libvtla: the public facade (composition, inspection, ...) that apps and third parties use.
 file(GLOB_RECURSE VTLA_SDK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(NOT VTLA_SDK_SOURCES)
+  return()
+endif()
 add_library(vtla SHARED ${VTLA_SDK_SOURCES})
 add_library(vtla::vtla ALIAS vtla)
 set_target_properties(vtla PROPERTIES EXPORT_NAME vtla OUTPUT_NAME vtla
