@@ -8,7 +8,9 @@ target_include_directories(vtla_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(vtla_core PRIVATE VTLA_CORE_BUILDING
-  VTLA_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${VTLA_PLUGIN_INSTALL_DIR}")
+  VTLA_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${VTLA_PLUGIN_INSTALL_DIR}"
+  VTLA_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/vtla/configs"
+  VTLA_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/configs")
 target_link_libraries(vtla_core
   PUBLIC ${TORCH_LIBRARIES} Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json urdfdom::urdfdom_model ${CMAKE_DL_LIBS} Threads::Threads)

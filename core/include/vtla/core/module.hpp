@@ -44,10 +44,7 @@ class VTLA_CORE_API Module : public torch::nn::Module {
   LoadReport load_state_dict(const TensorMap& tensors, bool strict = true);
 
   int64_t parameter_count(bool trainable_only = false) const;  // works on meta tensors
-  bool is_training() const { return is_training_impl(); }
-
- private:
-  bool is_training_impl() const;
+  // train()/eval()/is_training() are torch::nn::Module's.
 };
 
 }  // namespace vtla

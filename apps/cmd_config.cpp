@@ -1,0 +1,20 @@
+// vtla config resolve FILE [--set a.b=v]...: the merged YAML after `base:` chains and overrides.
+#include <iostream>
+
+#include "commands.hpp"
+#include "vtla/core/config.hpp"
+
+namespace vtla::cli {
+
+void add_config_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("config", "Work with YAML configs");
+  cmd->require_subcommand(1);
+  auto* resolve = cmd->add_subcommand("resolve", "Print the merged config (base: chains and --set applied)");
+  auto file = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
+  resolve->add_option("file", *file, "Config file")->required();
+  resolve->add_option("--set", *sets, "Override a.b.c=value (YAML value), repeatable");
+  resolve->callback([file, sets] { std::cout << to_yaml(load_config_with_overrides(*file, *sets)); });
+}
+
+}  // namespace vtla::cli

@@ -1,0 +1,30 @@
+#pragma once
+// The `vtla` subcommands. Each file adds one subcommand to the app; main.cpp runs it and turns any
+// error into one line on stderr and a non-zero exit.
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace vtla {
+class PluginRegistry;
+class ConfigNode;
+}  // namespace vtla
+
+namespace vtla::cli {
+
+void add_plugins_command(CLI::App& app);
+void add_config_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
+void add_weights_command(CLI::App& app);
+void add_robot_command(CLI::App& app);
+
+// Shared helpers (common.cpp).
+// A registry with every plugin found on the default search path.
+PluginRegistry& default_registry();
+// Loads a config with `base:` chains and `--set` overrides.
+ConfigNode load_config_with_overrides(const std::string& path, const std::vector<std::string>& sets);
+// Parses "a,b,c" into numbers; `what` names the option in the error.
+std::vector<double> parse_number_list(const std::string& text, const std::string& what);
+
+}  // namespace vtla::cli

@@ -1,0 +1,15 @@
+#pragma once
+// The OmniVTLA SDK, one include: the core (interfaces, plugin registry, config, safetensors,
+// kinematics) and the facade (composition and inspection).
+#include "vtla/core/action_head.hpp"
+#include "vtla/core/config.hpp"
+#include "vtla/core/config_dirs.hpp"
+#include "vtla/core/encoder.hpp"
+#include "vtla/core/end_effector.hpp"
+#include "vtla/core/error.hpp"
+#include "vtla/core/fusion.hpp"
+#include "vtla/core/kinematics.hpp"
+#include "vtla/core/registry.hpp"
+#include "vtla/core/rotation6d.hpp"
+#include "vtla/core/version.hpp"
+#include "vtla/composition.hpp"
