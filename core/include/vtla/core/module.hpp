@@ -11,17 +11,10 @@
 #include <torch/nn/module.h>
 #include <torch/types.h>
 
+#include "vtla/core/build_options.hpp"
 #include "vtla/core/export.hpp"
 
 namespace vtla {
-
-// How plugin objects allocate: dtype/device for parameters (kMeta to count without allocating),
-// whether to randomly initialise, and the seed for that initialisation.
-struct VTLA_CORE_API BuildOptions {
-  torch::TensorOptions tensor_options = torch::TensorOptions().dtype(torch::kFloat32);
-  bool random_init = true;
-  uint64_t seed = 0;
-};
 
 using TensorMap = std::map<std::string, torch::Tensor>;
 

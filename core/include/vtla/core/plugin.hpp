@@ -21,7 +21,7 @@
 
 #include "vtla/core/config.hpp"
 #include "vtla/core/export.hpp"
-#include "vtla/core/module.hpp"
+#include "vtla/core/build_options.hpp"
 #include "vtla/core/param_schema.hpp"
 #include "vtla/core/plugin_abi.h"
 #include "vtla/core/version.hpp"
