@@ -1,0 +1,9 @@
+# An out-of-tree tactile encoder plugin, built against the *installed* SDK:
+#   cmake -S examples/tactile_encoder_plugin -B build-example -DCMAKE_PREFIX_PATH=<sdk prefix>
+#   cmake --build build-example
+#   VTLA_PLUGIN_PATH=build-example/lib/vtla/plugins vtla plugins
+cmake_minimum_required(VERSION 3.18)
+project(taxel_mlp_plugin LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(Vtla REQUIRED)
+vtla_add_plugin(taxel_mlp SOURCES taxel_mlp.cpp)
