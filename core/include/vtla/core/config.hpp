@@ -46,6 +46,9 @@ class VTLA_CORE_API ConfigNode {
   const SourceLoc& loc() const noexcept { return loc_; }
   void set_loc(SourceLoc loc) { loc_ = std::move(loc); }
   bool quoted() const noexcept { return quoted_; }  // scalar was written in quotes in YAML
+  // The map key this value sits under ("width"; "dims[2]" for list elements; empty at the root),
+  // kept up to date by set()/push_back() so conversion errors can name the key.
+  const std::string& key() const noexcept { return key_; }
 
   // Map access. Keys keep insertion order (what `config resolve` prints).
   bool has(const std::string& key) const;
@@ -54,6 +57,7 @@ class VTLA_CORE_API ConfigNode {
   const ConfigNode* find(const std::string& key) const;  // nullptr if absent or not a map
   ConfigNode* find(const std::string& key);
   ConfigNode& set(const std::string& key, ConfigNode value);  // insert or replace, keeps order
+  ConfigNode& set(const std::string& key, ConfigNode value, SourceLoc key_loc);  // same, key at key_loc
   bool erase(const std::string& key);
   const std::vector<std::pair<std::string, ConfigNode>>& items() const;  // map entries
   std::vector<std::string> keys() const;
@@ -62,7 +66,8 @@ class VTLA_CORE_API ConfigNode {
 
   // Sequence access.
   size_t size() const noexcept;  // entries of a map or sequence; 0 otherwise
-  const ConfigNode& operator[](size_t i) const;
+  const ConfigNode& operator[](size_t i) const;  // throws Error when out of range
+  ConfigNode& operator[](size_t i);
   ConfigNode& push_back(ConfigNode value);
   const std::vector<ConfigNode>& elements() const;
 
@@ -84,6 +89,11 @@ class VTLA_CORE_API ConfigNode {
   // Dotted path access: "policy.encoders.0.width" (numbers index sequences).
   const ConfigNode* find_path(const std::string& dotted) const;
 
+  // Value equality, ignoring locations and map key order. Scalars compare by text and by the YAML
+  // type they resolve to, so "5" (quoted) != 5 (plain) and an unquoted null word equals a Null node.
+  friend VTLA_CORE_API bool operator==(const ConfigNode& a, const ConfigNode& b);
+  friend bool operator!=(const ConfigNode& a, const ConfigNode& b) { return !(a == b); }
+
  private:
   Kind kind_ = Kind::Null;
   std::string scalar_;
@@ -92,6 +102,7 @@ class VTLA_CORE_API ConfigNode {
   std::vector<std::pair<std::string, ConfigNode>> map_;
   std::vector<SourceLoc> key_locs_;  // parallel to map_
   SourceLoc loc_;
+  std::string key_;  // see key()
   friend class ConfigNodeBuilder;
 };
 

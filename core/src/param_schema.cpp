@@ -1,0 +1,217 @@
+// Checking a plugin's config block against its declared parameters (VtlaParamSpec). The checker
+// returns a copy of the block with defaults filled in; every problem is a vtla::Error that points
+// at the offending key or value (file:line:col) and says what would have been accepted.
+#include "vtla/core/param_schema.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "config_detail.hpp"
+#include "vtla/core/error.hpp"
+
+namespace vtla {
+
+const VtlaParamSpec* ParamSchema::find(const std::string& name) const {
+  for (size_t i = 0; i < n_params; ++i)
+    if (params[i].name && name == params[i].name) return &params[i];
+  return nullptr;
+}
+
+std::vector<std::string> ParamSchema::names() const {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n_params; ++i) out.emplace_back(params[i].name ? params[i].name : "");
+  return out;
+}
+
+namespace {
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'width'?)" when one candidate is close enough to be a likely typo.
+std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+  const size_t limit = std::max<size_t>(2, word.size() / 3);
+  const std::string* best = nullptr;
+  size_t best_d = limit + 1;
+  for (const auto& c : candidates) {
+    const size_t d = edit_distance(word, c);
+    if (d < best_d) {
+      best = &c;
+      best_d = d;
+    }
+  }
+  return best ? " (did you mean '" + *best + "'?)" : "";
+}
+
+std::string join(const std::vector<std::string>& items, const char* sep) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+std::vector<std::string> split_choices(const char* bar_separated) {
+  std::vector<std::string> out;
+  std::string item;
+  for (const char* c = bar_separated ? bar_separated : ""; ; ++c) {
+    if (*c == '|' || *c == '\0') {
+      out.push_back(item);
+      item.clear();
+      if (*c == '\0') break;
+    } else {
+      item += *c;
+    }
+  }
+  return out;
+}
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// min/max of a number (or a list element), with NaN always out of range.
+void check_range(const ConfigNode& node, double v, const VtlaParamSpec& spec) {
+  const bool has_min = spec.flags & VTLA_PARAM_HAS_MIN;
+  const bool has_max = spec.flags & VTLA_PARAM_HAS_MAX;
+  const bool below = has_min && !(v >= spec.min_value);
+  const bool above = has_max && !(v <= spec.max_value);
+  if (!below && !above) return;
+  std::string rule;
+  if (has_min && has_max)
+    rule = "in [" + number_text(spec.min_value) + ", " + number_text(spec.max_value) + "]";
+  else if (has_min)
+    rule = ">= " + number_text(spec.min_value);
+  else
+    rule = "<= " + number_text(spec.max_value);
+  throw Error(detail::where(node) + node.as_string() + " is out of range: must be " + rule);
+}
+
+class Checker {
+ public:
+  Checker(const ParamSchema& schema, const SchemaLookup& lookup) : schema_(schema), lookup_(lookup) {}
+
+  ConfigNode check_block(const ConfigNode& block) const {
+    if (!block.is_map() && !block.is_null())
+      throw Error(detail::where(block) + "expected a map of parameters for " + schema_.type + ", got " +
+                  detail::describe(block));
+    ConfigNode out = block.is_map() ? block : ConfigNode::map(block.loc());
+    for (const auto& [key, value] : block.items()) {
+      if (key == "type") continue;
+      const VtlaParamSpec* spec = schema_.find(key);
+      if (!spec) unknown_key(block, key);
+      if (value.is_null()) continue;  // a null value counts as absent: defaults apply below
+      out.at(key) = check_value(value, *spec);
+    }
+    for (size_t i = 0; i < schema_.n_params; ++i) {
+      const VtlaParamSpec& spec = schema_.params[i];
+      const ConfigNode* given = out.find(spec.name);
+      if (given && !given->is_null()) continue;
+      if (spec.flags & VTLA_PARAM_REQUIRED) {
+        const std::string loc = block.loc().str();
+        throw Error((loc.empty() ? "" : loc + ": ") + schema_.type + ": missing required key '" + spec.name +
+                    "' (" + spec.type + (spec.doc && *spec.doc ? std::string(": ") + spec.doc : "") + ")");
+      }
+      if (!spec.default_yaml) continue;
+      const SourceLoc where{"<default of " + schema_.type + "." + spec.name + ">", 0, 0};
+      ConfigNode& filled = out.set(spec.name, detail::parse_yaml_value(spec.default_yaml, where), where);
+      if (!filled.is_null()) filled = check_value(filled, spec);
+    }
+    return out;
+  }
+
+ private:
+  [[noreturn]] void unknown_key(const ConfigNode& block, const std::string& key) const {
+    std::vector<std::string> allowed = schema_.names();
+    throw Error(block.key_loc(key).str() + ": unknown key '" + key + "' for " + schema_.type +
+                suggestion(key, allowed) + "; allowed keys: " + (allowed.empty() ? "(none)" : join(allowed, ", ")));
+  }
+
+  ConfigNode check_value(const ConfigNode& v, const VtlaParamSpec& spec) const {
+    const std::string type = spec.type ? spec.type : "";
+    if (type == "int") {
+      check_range(v, static_cast<double>(v.as_int()), spec);
+    } else if (type == "float") {
+      check_range(v, v.as_float(), spec);
+    } else if (type == "bool") {
+      v.as_bool();
+    } else if (type == "string") {
+      v.as_string();
+    } else if (type == "path") {
+      if (!v.is_scalar() || v.as_string().empty())
+        throw Error(detail::where(v) + "expected a path, got " + detail::describe(v));
+    } else if (type == "choice") {
+      check_choice(v, spec);
+    } else if (type == "int_list") {
+      v.as_int_list();
+      for (const auto& e : v.elements()) check_range(e, static_cast<double>(e.as_int()), spec);
+    } else if (type == "float_list") {
+      v.as_float_list();
+      for (const auto& e : v.elements()) check_range(e, e.as_float(), spec);
+    } else if (type == "string_list") {
+      v.as_string_list();
+    } else if (type == "map") {
+      if (!v.is_map()) throw Error(detail::where(v) + "expected a map, got " + detail::describe(v));
+    } else if (type == "component") {
+      return check_component(v);
+    } else if (type == "component_list") {
+      if (!v.is_sequence())
+        throw Error(detail::where(v) + "expected a list of components, got " + detail::describe(v));
+      ConfigNode out = v;
+      for (size_t i = 0; i < v.size(); ++i) out[i] = check_component(v[i]);
+      return out;
+    } else if (type != "any") {
+      throw Error(detail::where(v) + "parameter '" + spec.name + "' of " + schema_.type +
+                  " declares the unknown type '" + type + "' (a plugin bug)");
+    }
+    return v;
+  }
+
+  void check_choice(const ConfigNode& v, const VtlaParamSpec& spec) const {
+    const std::vector<std::string> choices = split_choices(spec.choices);
+    const std::string& s = v.as_string();
+    if (std::find(choices.begin(), choices.end(), s) != choices.end()) return;
+    throw Error(detail::where(v) + "'" + s + "' is not one of: " + join(choices, ", ") + suggestion(s, choices));
+  }
+
+  ConfigNode check_component(const ConfigNode& v) const {
+    if (!v.is_map())
+      throw Error(detail::where(v) + "expected a component (a map with 'type:'), got " + detail::describe(v));
+    const ConfigNode* type = v.find("type");
+    if (!type) throw Error(detail::where(v) + "component has no 'type:' key");
+    const std::string& name = type->as_string();
+    if (!lookup_) return v;
+    const std::optional<ParamSchema> nested = lookup_(name);
+    if (!nested) {  // located at the type value, named after the component's key
+      const std::string at = type->loc().str();
+      throw Error((at.empty() ? "" : at + ": ") + (v.key().empty() ? "" : "key '" + v.key() + "': ") +
+                  "unknown component type '" + name + "'");
+    }
+    ConfigNode out = Checker(*nested, lookup_).check_block(v);
+    ConfigNodeBuilder::relabel(out, v.key());
+    return out;
+  }
+
+  const ParamSchema& schema_;
+  const SchemaLookup& lookup_;
+};
+
+}  // namespace
+
+ConfigNode check_params(const ConfigNode& block, const ParamSchema& schema, const SchemaLookup& lookup) {
+  return Checker(schema, lookup).check_block(block);
+}
+
+}  // namespace vtla
