@@ -37,9 +37,13 @@ struct VTLA_CORE_API LinkInfo {
   bool has_visual = false, has_collision = false;
 };
 
+// rotation_weight = 0 gives position-only IK (the orientation is then neither driven nor checked),
+// for chains with fewer than 6 joints such as a finger.
 struct VTLA_CORE_API IkOptions {
   int max_iterations = 300;
-  double damping = 1e-2;            // lambda of (J^T J + lambda^2 I)^-1 J^T e
+  // dq = J^T (J J^T + (lambda^2 + |e|^2 / 2) I)^-1 e: `damping` is lambda, the floor of an
+  // error-adaptive damping (Sugihara 2011) that is heavy far from the target and ~lambda near it.
+  double damping = 1e-3;
   double position_tolerance = 1e-5; // [m]
   double rotation_tolerance = 1e-4; // [rad]
   double rotation_weight = 1.0;     // weight of orientation error against position error
@@ -54,12 +58,15 @@ struct VTLA_CORE_API IkResult {
   bool converged = false;
   double position_error = 0.0;  // [m]
   double rotation_error = 0.0;  // [rad]
-  int iterations = 0;
+  int iterations = 0;  // damped-least-squares steps over all attempts (seed + restarts)
+  int attempts = 0;    // 1 + the random restarts that were tried
   std::string message;  // why it failed, e.g. "target 1.9 m from base exceeds reach 1.0 m"
 };
 
 // A serial chain root -> tip through the model's joints. Only movable joints (revolute, continuous,
-// prismatic) are degrees of freedom; fixed joints fold into the transforms.
+// prismatic) are degrees of freedom; fixed joints fold into the transforms. A <mimic> joint is kept as
+// an independent degree of freedom here (its coupling is in JointInfo for callers that want it).
+// Floating and planar joints on the path are rejected when the chain is built.
 class VTLA_CORE_API KinematicChain {
  public:
   KinematicChain() = default;
@@ -90,9 +97,15 @@ class VTLA_CORE_API KinematicChain {
   // Fixed transform before each movable joint (from the previous movable joint's frame), plus the
   // trailing fixed transform to the tip: size dof()+1.
   std::vector<Eigen::Isometry3d> segments_;
+
+  void check_q(const Eigen::VectorXd& q, const char* what) const;  // size + finiteness, or Error
+  // Tip pose; fills the geometric Jacobian too when J is non-null. q is assumed checked.
+  Eigen::Isometry3d evaluate(const Eigen::VectorXd& q, Eigen::MatrixXd* J) const;
+  Eigen::VectorXd mid_range() const;
 };
 
-// A parsed URDF.
+// A parsed URDF. links() and joints() are in depth-first order from the root, siblings ordered by the
+// name of the joint leading to them, so the order is deterministic and, for serial arms, root to tip.
 class VTLA_CORE_API RobotModel {
  public:
   static RobotModel from_file(const std::string& urdf_path);
