@@ -15,7 +15,8 @@ function(vtla_add_test name)
     VTLA_FIXTURES_DIR="${VTLA_FIXTURES_DIR}" VTLA_SOURCE_DIR="${VTLA_SOURCE_DIR}"
     VTLA_BINARY_DIR="${CMAKE_BINARY_DIR}" VTLA_PLUGIN_DIR="${VTLA_PLUGIN_OUTPUT_DIR}")
   set_target_properties(${name} PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=")
+  # Test names carry the executable ("test_config.ConfigLoad.BaseCycle...") so `ctest -R config` selects an area.
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=")
 endfunction()
 
 foreach(area core config safetensors kinematics effectors)

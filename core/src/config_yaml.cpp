@@ -22,6 +22,13 @@ SourceLoc loc_of(const YAML::Mark& mark, const std::string& name) {
   return loc;
 }
 
+// A structural problem found while converting yaml-cpp's tree (bad or duplicate key). The callers
+// word it: parse_yaml as "file:line:col: ...", parse_yaml_value relative to its own location.
+struct BuildError {
+  SourceLoc at;
+  std::string what;
+};
+
 const char* kind_word(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Sequence: return "a list";
@@ -47,11 +54,11 @@ ConfigNode build(const YAML::Node& n, const std::string& name) {
       for (auto it = n.begin(); it != n.end(); ++it) {
         const SourceLoc key_loc = loc_of(it->first.Mark(), name);
         if (!it->first.IsScalar())
-          throw Error(key_loc.str() + ": map keys must be scalars, got " + kind_word(it->first));
+          throw BuildError{key_loc, std::string("map keys must be scalars, got ") + kind_word(it->first)};
         const std::string& key = it->first.Scalar();
         if (map.has(key))
-          throw Error(key_loc.str() + ": duplicate key '" + key + "' (first at line " +
-                      std::to_string(map.key_loc(key).line) + ")");
+          throw BuildError{key_loc, "duplicate key '" + key + "' (first at line " +
+                                        std::to_string(map.key_loc(key).line) + ")"};
         ConfigNode value = build(it->second, name);
         // An empty value ("key:" then a newline) is marked at the next token; point at the key.
         if (value.is_null() && value.loc().line != key_loc.line) value.set_loc(key_loc);
@@ -127,6 +134,8 @@ ConfigNode parse_yaml(const std::string& text, const std::string& name) {
   const YAML::Node root = load_yaml(text, name);
   try {
     return build(root, name);
+  } catch (const BuildError& e) {
+    throw Error(e.at.str() + ": " + e.what);
   } catch (const YAML::Exception& e) {
     throw Error(loc_of(e.mark, name).str() + ": malformed YAML: " + e.msg);
   }
@@ -151,16 +160,20 @@ std::string to_yaml(const ConfigNode& node) {
 }
 
 namespace detail {
+namespace {
+std::string column_note(const SourceLoc& at) {
+  return at.column > 0 ? " (column " + std::to_string(at.column) + ")" : "";
+}
+}  // namespace
 
 ConfigNode parse_yaml_value(const std::string& text, const SourceLoc& loc) {
   ConfigNode value;
   try {
     value = build(YAML::Load(text), loc.file);
   } catch (const YAML::Exception& e) {
-    const std::string at = e.mark.column >= 0 ? " (column " + std::to_string(e.mark.column + 1) + ")" : "";
-    throw Error(loc.str() + ": malformed value '" + text + "': " + e.msg + at);
-  } catch (const Error& e) {
-    throw Error(loc.str() + ": malformed value '" + text + "': " + e.message());
+    throw Error(loc.str() + ": malformed value '" + text + "': " + e.msg + column_note(loc_of(e.mark, "")));
+  } catch (const BuildError& e) {
+    throw Error(loc.str() + ": malformed value '" + text + "': " + e.what + column_note(e.at));
   }
   ConfigNodeBuilder::relocate(value, loc);
   return value;

@@ -120,6 +120,8 @@ TEST(ConfigOverride, MalformedAssignmentsAreErrors) {
   EXPECT_EQ(error_of([&] { apply_override(root, "l.3=1"); }), "--set l.3=1: 'l' is a list of 1, and '3' is not an index in it");
   EXPECT_EQ(error_of([&] { apply_override(root, "a.c=[1, 2"); }),
             "--set a.c=[1, 2: malformed value '[1, 2': end of sequence flow not found (column 1)");
+  EXPECT_EQ(error_of([&] { apply_override(root, "a.d={k: 1, k: 2}"); }),
+            "--set a.d={k: 1, k: 2}: malformed value '{k: 1, k: 2}': duplicate key 'k' (first at line 1) (column 8)");
   EXPECT_EQ(root, yaml("a: {b: 1}\nl: [1]\n"));  // failed overrides change nothing
 }
 
