@@ -1,7 +1,6 @@
 # Tests: unit/ (one executable per area), plugins/ (loader tests with deliberately broken plugins),
 # integration/ (the CLI end to end). Fixtures live in fixtures/ with the scripts that regenerate them.
 find_package(GTest REQUIRED)
-include(GoogleTest)
 
 set(VTLA_FIXTURES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set(VTLA_SOURCE_DIR ${PROJECT_SOURCE_DIR})
@@ -15,8 +14,10 @@ function(vtla_add_test name)
     VTLA_FIXTURES_DIR="${VTLA_FIXTURES_DIR}" VTLA_SOURCE_DIR="${VTLA_SOURCE_DIR}"
     VTLA_BINARY_DIR="${CMAKE_BINARY_DIR}" VTLA_PLUGIN_DIR="${VTLA_PLUGIN_OUTPUT_DIR}")
   set_target_properties(${name} PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
-  # Test names carry the executable ("test_config.ConfigLoad.BaseCycle...") so `ctest -R config` selects an area.
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=")
+  # One ctest entry per executable: each process start loads LibTorch (~1 s), so per-case entries
+  # would cost minutes. `ctest -R config` selects an area; gtest's own output names each case.
+  add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=" TIMEOUT 600)
 endfunction()
 
 foreach(area core config safetensors kinematics effectors)

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# The `vtla` verbs end to end: each prints what it should, and on bad input exits non-zero with
+# exactly one line "vtla: error: ...".
+set -uo pipefail
+vtla=$1 src=$2 fixtures=$3
+cd "$src"
+fails=0 passes=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+ok() { passes=$((passes + 1)); }
+bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
+
+# expect_ok NAME PATTERN -- CMD...: CMD exits 0 and its stdout matches the grep -E PATTERN.
+expect_ok() {
+  local name=$1 pattern=$2; shift 3
+  local out
+  if ! out=$("$@" 2>"$tmp/err"); then bad "$name: exit $? ($(head -c 300 "$tmp/err"))"; return; fi
+  if grep -Eq -- "$pattern" <<<"$out"; then ok; else bad "$name: output lacks /$pattern/:"$'\n'"$out"; fi
+}
+
+# expect_error NAME PATTERN -- CMD...: CMD exits non-zero, stderr is one line "vtla: error: ..." matching PATTERN.
+expect_error() {
+  local name=$1 pattern=$2; shift 3
+  if "$@" >"$tmp/out" 2>"$tmp/err"; then bad "$name: exited 0"; return; fi
+  local lines
+  lines=$(wc -l <"$tmp/err")
+  if [ "$lines" != 1 ]; then bad "$name: $lines stderr lines:"$'\n'"$(cat "$tmp/err")"; return; fi
+  if grep -Eq -- "^vtla: error: .*$pattern" "$tmp/err"; then ok; else bad "$name: stderr lacks /$pattern/: $(cat "$tmp/err")"; fi
+}
+
+# plugins
+expect_ok plugins "end_effector +end_effector.parallel_gripper +[0-9.]+ +/.*/libvtla_parallel_gripper.so" -- "$vtla" plugins
+expect_ok plugins.hand "end_effector.dexterous_hand" -- "$vtla" plugins
+expect_ok plugins.verbose "    urdf \(path\)" -- "$vtla" plugins -v
+
+# config resolve
+expect_ok config.resolve "^  end_effector:" -- "$vtla" config resolve configs/variants/omnivtla.yaml
+expect_ok config.resolve.base "^scale: tiny" -- "$vtla" config resolve configs/variants/omnivtla.yaml
+expect_ok config.resolve.set "threads: 1$" -- "$vtla" config resolve configs/variants/omnivtla.yaml --set runtime.threads=1
+expect_error config.missing "no/such.yaml" -- "$vtla" config resolve no/such.yaml
+printf 'a: [1, 2\nb: 3\n' >"$tmp/broken.yaml"
+expect_error config.malformed "broken.yaml:[0-9]+" -- "$vtla" config resolve "$tmp/broken.yaml"
+expect_error config.badset "runtime" -- "$vtla" config resolve configs/variants/omnivtla.yaml --set runtime
+
+# inspect
+expect_ok inspect "policy.end_effector +end_effector.parallel_gripper" -- "$vtla" inspect configs/variants/omnivtla.yaml
+expect_ok inspect.total "^total parameters: 0" -- "$vtla" inspect configs/variants/omnivtla.yaml
+expect_ok inspect.json '"total_params": 0' -- "$vtla" inspect configs/variants/omnivtla.yaml --json
+expect_ok inspect.json.modules '"type": "end_effector.parallel_gripper"' -- "$vtla" inspect configs/variants/omnivtla.yaml --json
+expect_error inspect.unknown.type "unknown end_effector type 'end_effector.claw'.*known end_effector types: end_effector.dexterous_hand \(from .*\)" -- \
+  "$vtla" inspect configs/variants/omnivtla.yaml --set policy.end_effector.type=end_effector.claw
+expect_error inspect.unknown.key "frobnicate" -- "$vtla" inspect configs/variants/omnivtla.yaml --set policy.end_effector.frobnicate=1
+expect_error inspect.bad.choice "state" -- "$vtla" inspect configs/variants/omnivtla.yaml --set policy.end_effector.state=quaternion
+expect_error inspect.top.key "polcy" -- "$vtla" inspect configs/variants/omnivtla.yaml --set polcy.x=1
+
+# weights inspect
+expect_ok weights "^[a-z_]+ +F32 +\[" -- "$vtla" weights inspect "$fixtures/safetensors/numpy_written.safetensors"
+expect_ok weights.meta "^metadata:" -- "$vtla" weights inspect "$fixtures/safetensors/numpy_written.safetensors"
+head -c 20 "$fixtures/safetensors/numpy_written.safetensors" >"$tmp/truncated.safetensors"
+expect_error weights.truncated "truncated.safetensors" -- "$vtla" weights inspect "$tmp/truncated.safetensors"
+
+# robot info / fk / ik
+urdf=configs/robots/ur5_gripper.urdf
+expect_ok robot.info "shoulder_pan_joint +revolute" -- "$vtla" robot info configs/robots/ur5.urdf
+expect_ok robot.info.chain "base_link -> tool0 +\(6 DoF\)" -- "$vtla" robot info configs/robots/ur5.urdf
+# UR5 at zero: tool0 at x = a2 + a3 = -0.81725, y = -(d4 + d6) = -0.19145, z = d1 - d5 = -0.005491
+expect_ok robot.fk "^ +-?[0-9.]+ +-?[0-9.]+ +-?[0-9.]+ +-0\.817250$" -- "$vtla" robot fk configs/robots/ur5.urdf --tip tool0 --q 0,0,0,0,0,0
+expect_ok robot.fk.y "^ +-?[0-9.]+ +-?[0-9.]+ +-?[0-9.]+ +-0\.191450$" -- "$vtla" robot fk configs/robots/ur5.urdf --tip tool0 --q 0,0,0,0,0,0
+expect_error robot.fk.count "has 3 values" -- "$vtla" robot fk "$urdf" --tip tcp --q 0,0,0
+expect_error robot.fk.nan "not a finite number" -- "$vtla" robot fk "$urdf" --tip tcp --q 0,0,nan,0,0,0
+expect_error robot.fk.tip "no_such_link" -- "$vtla" robot fk "$urdf" --tip no_such_link --q 0,0,0,0,0,0
+expect_ok robot.ik "^-?[0-9.]+(,-?[0-9.]+){5}$" -- "$vtla" robot ik configs/robots/ur5.urdf --tip tool0 --pose 0.4,0.2,0.3,0,1,0,0
+expect_error robot.ik.unreachable "no solution" -- "$vtla" robot ik configs/robots/ur5.urdf --tip tool0 --pose 3,0,0,1,0,0,0
+expect_error robot.ik.pose "needs 7 values" -- "$vtla" robot ik configs/robots/ur5.urdf --tip tool0 --pose 1,2,3
+expect_error robot.missing "nope.urdf" -- "$vtla" robot info nope.urdf
+
+# IK round trip: FK of the IK solution reproduces the target translation.
+q=$("$vtla" robot ik configs/robots/ur5.urdf --tip tool0 --pose 0.4,0.2,0.3,0,1,0,0 2>/dev/null)
+fk=$("$vtla" robot fk configs/robots/ur5.urdf --tip tool0 --q "$q" 2>/dev/null | awk 'NR<=3 {printf "%s ", $4}')
+if awk -v v="$fk" 'BEGIN { split(v, a, " "); exit !((a[1]-0.4)^2 + (a[2]-0.2)^2 + (a[3]-0.3)^2 < 1e-8) }'; then ok; else bad "ik/fk round trip: $fk"; fi
+
+echo "$passes passed, $fails failed"
+[ "$fails" = 0 ]
