@@ -460,6 +460,16 @@ IkResult KinematicChain::inverse(const Eigen::Isometry3d& target, const Eigen::V
     return q;
   };
 
+  if (n == 0) {  // nothing to move: report how far the fixed tip is
+    const Vector6d e = error_of(evaluate(q0, nullptr));
+    best.converged = converged_at(e);
+    best.position_error = e.head<3>().norm();
+    best.rotation_error = rotation_log(target.linear() * evaluate(q0, nullptr).linear().transpose()).norm();
+    best.attempts = 1;
+    if (!best.converged) best.message = "the chain has no movable joints and its tip is not at the target";
+    return best;
+  }
+
   double best_cost = kInf;
   int total_iterations = 0;
   const double lambda2 = opt.damping * opt.damping;

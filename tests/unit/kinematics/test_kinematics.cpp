@@ -389,6 +389,10 @@ TEST(kinematics_model, ChainErrorsNameTheLinks) {
   const auto self = m.chain("tool0", "tool0");
   EXPECT_EQ(self.dof(), 0);
   EXPECT_TRUE(self.forward(Eigen::VectorXd()).isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_TRUE(self.inverse(Eigen::Isometry3d::Identity()).converged);
+  Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+  off.translation().z() = 0.1;
+  EXPECT_FALSE(self.inverse(off).converged);
 }
 
 TEST(kinematics_model, ParsesGripper) {
