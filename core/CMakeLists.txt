@@ -1,5 +1,14 @@
 # libvtla_core: interfaces, data types, plugin ABI + loader, config, safetensors, kinematics.
 file(GLOB VTLA_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# weight_map_yaml.cpp adapts vtla::ConfigNode (config.cpp). Until config.cpp is in the tree it is
+# compiled on its own, so it stays checked, but kept out of the library so the library links.
+if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/config.cpp)
+  list(FILTER VTLA_CORE_SOURCES EXCLUDE REGEX "/weight_map_yaml\\.cpp$")
+  add_library(vtla_core_weight_map_yaml_check OBJECT src/weight_map_yaml.cpp)
+  target_include_directories(vtla_core_weight_map_yaml_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_definitions(vtla_core_weight_map_yaml_check PRIVATE VTLA_CORE_BUILDING)
+  target_link_libraries(vtla_core_weight_map_yaml_check PRIVATE ${TORCH_LIBRARIES})
+endif()
 add_library(vtla_core SHARED ${VTLA_CORE_SOURCES})
 add_library(vtla::core ALIAS vtla_core)
 set_target_properties(vtla_core PROPERTIES EXPORT_NAME core OUTPUT_NAME vtla_core

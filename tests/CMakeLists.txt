@@ -6,16 +6,17 @@ include(GoogleTest)
 set(VTLA_FIXTURES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fixtures)
 set(VTLA_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 
-# vtla_add_test(<name> SOURCES <src>... [LINK <targets>...])
+# vtla_add_test(<name> SOURCES <src>... [LINK <targets>...] [TEST_PREFIX <prefix>])
+# TEST_PREFIX is put in front of every discovered ctest name (so `ctest -R <area>` finds them).
 function(vtla_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "" "TEST_PREFIX" "SOURCES;LINK" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE vtla::core GTest::gtest GTest::gtest_main ${ARG_LINK})
   target_compile_definitions(${name} PRIVATE
     VTLA_FIXTURES_DIR="${VTLA_FIXTURES_DIR}" VTLA_SOURCE_DIR="${VTLA_SOURCE_DIR}"
     VTLA_BINARY_DIR="${CMAKE_BINARY_DIR}" VTLA_PLUGIN_DIR="${VTLA_PLUGIN_OUTPUT_DIR}")
   set_target_properties(${name} PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${ARG_TEST_PREFIX}" PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=")
 endfunction()
 
 foreach(area core config safetensors kinematics effectors)
