@@ -21,6 +21,7 @@ void expect_identical(const torch::Tensor& a, const torch::Tensor& b, const std:
   ASSERT_EQ(a.scalar_type(), b.scalar_type()) << what;
   ASSERT_EQ(a.sizes(), b.sizes()) << what;
   torch::Tensor ca = a.contiguous(), cb = b.contiguous();
+  if (ca.numel() == 0) return;  // data_ptr() may be null
   ASSERT_EQ(std::memcmp(ca.data_ptr(), cb.data_ptr(), ca.numel() * ca.element_size()), 0) << what;
 }
 
