@@ -13,10 +13,9 @@
 
 #include "vtla/core/build_options.hpp"
 #include "vtla/core/export.hpp"
+#include "vtla/core/tensor_map.hpp"
 
 namespace vtla {
-
-using TensorMap = std::map<std::string, torch::Tensor>;
 
 struct VTLA_CORE_API LoadReport {
   std::vector<std::string> loaded;
