@@ -2,7 +2,6 @@
 // from config blocks exactly as a policy config would: action/state layouts, decode/encode round
 // trips, the chunk modes, clamping to the workspace and to every URDF limit, NaN/Inf and shape
 // errors, IK, and schema errors with file:line.
-// (Suite names start with "effector" so that `ctest -R effector` selects them.)
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -114,7 +113,7 @@ double rotation_error(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) { retu
 // ---------------------------------------------------------------------------------------------
 // Layout and description
 
-TEST(effector_parallel_gripper, ActionSpaceIsThePapers10D) {
+TEST(ParallelGripper, ActionSpaceIsThePapers10D) {
   auto ee = gripper();
   const auto& as = ee->action_space();
   ASSERT_EQ(as.dim, 10);
@@ -132,7 +131,7 @@ TEST(effector_parallel_gripper, ActionSpaceIsThePapers10D) {
   EXPECT_EQ(ee->effector_joint_names(), (std::vector<std::string>{"left_finger_joint", "right_finger_joint"}));
 }
 
-TEST(effector_parallel_gripper, SummaryIsOneLineWithDimsChainAndWidth) {
+TEST(ParallelGripper, SummaryIsOneLineWithDimsChainAndWidth) {
   const std::string s = gripper()->summary();
   EXPECT_EQ(s.find('\n'), std::string::npos);
   EXPECT_HAS(s, "10-D actions [dx dy dz r6d_0..r6d_5 gripper]");
@@ -142,7 +141,7 @@ TEST(effector_parallel_gripper, SummaryIsOneLineWithDimsChainAndWidth) {
   EXPECT_HAS(s, "chunk_start");
 }
 
-TEST(effector_dexterous_hand, ActionSpaceIsThePapers25D) {
+TEST(DexterousHand, ActionSpaceIsThePapers25D) {
   auto ee = hand();
   const auto& as = ee->action_space();
   ASSERT_EQ(as.dim, 25);
@@ -164,7 +163,7 @@ TEST(effector_dexterous_hand, ActionSpaceIsThePapers25D) {
   EXPECT_HAS(s, "state eef 25-D");
 }
 
-TEST(effector_dexterous_hand, ExplicitJointListSetsTheActionOrder) {
+TEST(DexterousHand, ExplicitJointListSetsTheActionOrder) {
   auto ee = hand("hand_joints: [thumb_joint_0, index_joint_1]\n");
   EXPECT_EQ(ee->action_space().dim, 11);
   EXPECT_EQ(ee->action_space().names[9], "thumb_joint_0");
@@ -175,7 +174,7 @@ TEST(effector_dexterous_hand, ExplicitJointListSetsTheActionOrder) {
 // ---------------------------------------------------------------------------------------------
 // encode_state
 
-TEST(effector_parallel_gripper, EefStateIsPoseR6dAndWidth) {
+TEST(ParallelGripper, EefStateIsPoseR6dAndWidth) {
   auto ee = gripper();
   vtla::RobotState s;
   s.arm_q = home_q();
@@ -192,7 +191,7 @@ TEST(effector_parallel_gripper, EefStateIsPoseR6dAndWidth) {
   EXPECT_LT((ee->tool_pose(s).matrix() - T.matrix()).norm(), 1e-12);
 }
 
-TEST(effector_parallel_gripper, JointStateIsArmThenFingers) {
+TEST(ParallelGripper, JointStateIsArmThenFingers) {
   auto ee = gripper("state: joint\n");
   vtla::RobotState s;
   s.arm_q = home_q();
@@ -206,7 +205,7 @@ TEST(effector_parallel_gripper, JointStateIsArmThenFingers) {
   EXPECT_EQ(ee->state_names()[7], "right_finger_joint");
 }
 
-TEST(effector_dexterous_hand, EefAndJointStates) {
+TEST(DexterousHand, EefAndJointStates) {
   auto eef = hand();
   auto joint = hand("state: joint\n");
   const vtla::RobotState s = home_state(*eef);
@@ -223,7 +222,7 @@ TEST(effector_dexterous_hand, EefAndJointStates) {
   EXPECT_EQ(joint->state_names()[6], eef->effector_joint_names()[0]);
 }
 
-TEST(effector_parallel_gripper, WrongStateSizesNameTheShapes) {
+TEST(ParallelGripper, WrongStateSizesNameTheShapes) {
   auto ee = gripper();
   vtla::RobotState s;
   s.arm_q = Eigen::VectorXd::Zero(5);
@@ -246,7 +245,7 @@ TEST(effector_parallel_gripper, WrongStateSizesNameTheShapes) {
 // ---------------------------------------------------------------------------------------------
 // decode / encode_action
 
-TEST(effector_parallel_gripper, RoundTripRandomActions) {
+TEST(ParallelGripper, RoundTripRandomActions) {
   auto ee = gripper();
   std::mt19937 rng(42);
   const vtla::RobotState s = home_state(*ee);
@@ -265,7 +264,7 @@ TEST(effector_parallel_gripper, RoundTripRandomActions) {
   }
 }
 
-TEST(effector_dexterous_hand, RoundTripRandomActions) {
+TEST(DexterousHand, RoundTripRandomActions) {
   auto ee = hand();
   std::mt19937 rng(43);
   const vtla::RobotState s = home_state(*ee);
@@ -280,7 +279,7 @@ TEST(effector_dexterous_hand, RoundTripRandomActions) {
   }
 }
 
-TEST(effector_parallel_gripper, DecodedPosesFollowTheRootFrameFormula) {
+TEST(ParallelGripper, DecodedPosesFollowTheRootFrameFormula) {
   auto ee = gripper();
   std::mt19937 rng(5);
   const vtla::RobotState s = home_state(*ee);
@@ -295,7 +294,7 @@ TEST(effector_parallel_gripper, DecodedPosesFollowTheRootFrameFormula) {
   }
 }
 
-TEST(effector_parallel_gripper, ChunkStartVersusPrevious) {
+TEST(ParallelGripper, ChunkStartVersusPrevious) {
   auto cs = gripper();
   auto prev = gripper("relative_to: previous\n");
   const vtla::RobotState s = home_state(*cs);
@@ -325,7 +324,7 @@ TEST(effector_parallel_gripper, ChunkStartVersusPrevious) {
   EXPECT_HAS(prev->summary(), "relative to previous");
 }
 
-TEST(effector_parallel_gripper, WorkspaceClampsThePositionAndFlagsIt) {
+TEST(ParallelGripper, WorkspaceClampsThePositionAndFlagsIt) {
   auto probe = gripper();
   const vtla::RobotState s = home_state(*probe);
   const Eigen::Vector3d p0 = probe->tool_pose(s).translation();
@@ -354,7 +353,7 @@ TEST(effector_parallel_gripper, WorkspaceClampsThePositionAndFlagsIt) {
   EXPECT_NEAR(cmds[2].tool_pose.translation().x(), p0.x(), 1e-12);
 }
 
-TEST(effector_parallel_gripper, GripperWidthIsClampedToZeroAndTheUrdfStroke) {
+TEST(ParallelGripper, GripperWidthIsClampedToZeroAndTheUrdfStroke) {
   auto ee = gripper();
   const vtla::RobotState s = home_state(*ee);
   Eigen::MatrixXd chunk(5, 10);
@@ -378,7 +377,7 @@ TEST(effector_parallel_gripper, GripperWidthIsClampedToZeroAndTheUrdfStroke) {
   EXPECT_NEAR(cmds[4].effector_q[1], 0.0425, 1e-15);
 }
 
-TEST(effector_dexterous_hand, EveryJointIsClampedAtBothLimits) {
+TEST(DexterousHand, EveryJointIsClampedAtBothLimits) {
   auto ee = hand();
   const vtla::RobotState s = home_state(*ee);
   const auto names = ee->effector_joint_names();
@@ -403,7 +402,7 @@ TEST(effector_dexterous_hand, EveryJointIsClampedAtBothLimits) {
   }
 }
 
-TEST(effector_parallel_gripper, NanAndInfAreRejectedNamingStepAndDimension) {
+TEST(ParallelGripper, NanAndInfAreRejectedNamingStepAndDimension) {
   auto ee = gripper();
   const vtla::RobotState s = home_state(*ee);
   Eigen::MatrixXd chunk(4, 10);
@@ -427,7 +426,7 @@ TEST(effector_parallel_gripper, NanAndInfAreRejectedNamingStepAndDimension) {
   EXPECT_HAS(msg, "'r6d_2'");
 }
 
-TEST(effector_dexterous_hand, NanInAHandJointNamesTheJoint) {
+TEST(DexterousHand, NanInAHandJointNamesTheJoint) {
   auto ee = hand();
   const vtla::RobotState s = home_state(*ee);
   Eigen::MatrixXd chunk(2, 25);
@@ -439,7 +438,7 @@ TEST(effector_dexterous_hand, NanInAHandJointNamesTheJoint) {
   EXPECT_HAS(msg, "column 24");
 }
 
-TEST(effector_parallel_gripper, WrongActionWidthNamesTheShape) {
+TEST(ParallelGripper, WrongActionWidthNamesTheShape) {
   auto ee = gripper();
   const vtla::RobotState s = home_state(*ee);
   const std::string msg = error_of([&] { ee->decode(Eigen::MatrixXd::Zero(4, 9), s); });
@@ -448,7 +447,7 @@ TEST(effector_parallel_gripper, WrongActionWidthNamesTheShape) {
   EXPECT_HAS(error_of([&] { hand()->decode(Eigen::MatrixXd::Zero(2, 10), s); }), "[H, 25]");
 }
 
-TEST(effector_dexterous_hand, EncodeActionChecksTheTarget) {
+TEST(DexterousHand, EncodeActionChecksTheTarget) {
   auto ee = hand();
   const vtla::RobotState s = home_state(*ee);
   vtla::EffectorCommand target;
@@ -491,18 +490,18 @@ void check_ik(const vtla::EndEffector& ee, const vtla::RobotState& s) {
   }
 }
 
-TEST(effector_parallel_gripper, SolveIkReachesTheCommandedPoses) {
+TEST(ParallelGripper, SolveIkReachesTheCommandedPoses) {
   auto ee = gripper("solve_ik: true\n");
   check_ik(*ee, home_state(*ee));
   EXPECT_HAS(ee->summary(), "IK on");
 }
 
-TEST(effector_dexterous_hand, SolveIkReachesTheCommandedPoses) {
+TEST(DexterousHand, SolveIkReachesTheCommandedPoses) {
   auto ee = hand("solve_ik: true\nrelative_to: chunk_start\n");
   check_ik(*ee, home_state(*ee));
 }
 
-TEST(effector_parallel_gripper, UnreachableTargetIsReportedNotThrown) {
+TEST(ParallelGripper, UnreachableTargetIsReportedNotThrown) {
   auto ee = gripper("solve_ik: true\n");
   const vtla::RobotState s = home_state(*ee);
   Eigen::MatrixXd chunk = identity_action(*ee).transpose();
@@ -515,7 +514,7 @@ TEST(effector_parallel_gripper, UnreachableTargetIsReportedNotThrown) {
 // ---------------------------------------------------------------------------------------------
 // Configuration errors
 
-TEST(effector_parallel_gripper, SchemaRejectsBadChoicesAndUnknownKeysWithFileLine) {
+TEST(ParallelGripper, SchemaRejectsBadChoicesAndUnknownKeysWithFileLine) {
   std::string msg = error_of([] { make("type: end_effector.parallel_gripper\nstate: foo\n"); });
   EXPECT_HAS(msg, "effector_test.yaml:2");
   EXPECT_HAS(msg, "foo");
@@ -528,7 +527,7 @@ TEST(effector_parallel_gripper, SchemaRejectsBadChoicesAndUnknownKeysWithFileLin
   EXPECT_HAS(msg, "effector_test.yaml:3");
 }
 
-TEST(effector_parallel_gripper, BadUrdfLinksAndJointsNameTheKey) {
+TEST(ParallelGripper, BadUrdfLinksAndJointsNameTheKey) {
   std::string msg = error_of([] { make("type: end_effector.parallel_gripper\nurdf: robots/no_such_robot.urdf\n"); });
   EXPECT_HAS(msg, "effector_test.yaml:2");
   EXPECT_HAS(msg, "no_such_robot.urdf");
@@ -550,7 +549,7 @@ TEST(effector_parallel_gripper, BadUrdfLinksAndJointsNameTheKey) {
   EXPECT_HAS(msg, "palm_center");
 }
 
-TEST(effector_dexterous_hand, BadHandJointsNameTheKey) {
+TEST(DexterousHand, BadHandJointsNameTheKey) {
   std::string msg = error_of([] { make("type: end_effector.dexterous_hand\nhand_joints: [index_joint_0, wrist_2_joint]\n"); });
   EXPECT_HAS(msg, "effector_test.yaml:2");
   EXPECT_HAS(msg, "wrist_2_joint");

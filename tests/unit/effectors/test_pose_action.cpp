@@ -1,6 +1,5 @@
 // The shared relative-pose action math (core/pose_action): the rotation convention, the two chunk
 // modes, workspace clamping, and the NaN/Inf/shape checks. No plugins involved.
-// (Suite names start with "effector" so that `ctest -R effector` selects them.)
 #include <cmath>
 #include <limits>
 #include <random>
@@ -53,7 +52,7 @@ double rotation_distance(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return Eigen::AngleAxisd(A.transpose() * B).angle();
 }
 
-TEST(effector_pose_action, NamesAreThePapersLayout) {
+TEST(PoseAction, NamesAreThePapersLayout) {
   const auto& n = vtla::pose_action_names();
   ASSERT_EQ(n.size(), 9u);
   EXPECT_EQ(n[0], "dx");
@@ -63,7 +62,7 @@ TEST(effector_pose_action, NamesAreThePapersLayout) {
   EXPECT_EQ(vtla::pose_state_names()[0], "x");
 }
 
-TEST(effector_pose_action, RotationIsAppliedInTheRootFrameOnTheLeft) {
+TEST(PoseAction, RotationIsAppliedInTheRootFrameOnTheLeft) {
   // R_target = R_rel * R_ref. With R_ref = Rx(90) and R_rel = Rz(90) the tool's z axis (which Rx
   // turned to -y) is turned by Rz about the root z to +x; the tool-frame convention would differ.
   Eigen::Isometry3d ref = Eigen::Isometry3d::Identity();
@@ -78,7 +77,7 @@ TEST(effector_pose_action, RotationIsAppliedInTheRootFrameOnTheLeft) {
   EXPECT_LT((out.translation() - Eigen::Vector3d(0.31, -0.18, 0.47)).norm(), 1e-12);
 }
 
-TEST(effector_pose_action, IdentityActionIsNoMotion) {
+TEST(PoseAction, IdentityActionIsNoMotion) {
   std::mt19937 rng(1);
   const Eigen::Isometry3d ref = random_pose(rng);
   PoseAction a;
@@ -86,7 +85,7 @@ TEST(effector_pose_action, IdentityActionIsNoMotion) {
   EXPECT_LT((vtla::apply_pose_action(ref, a).matrix() - ref.matrix()).norm(), 1e-12);
 }
 
-TEST(effector_pose_action, BetweenInvertsApplyForRandomPoses) {
+TEST(PoseAction, BetweenInvertsApplyForRandomPoses) {
   std::mt19937 rng(7);
   for (int i = 0; i < 200; ++i) {
     const Eigen::Isometry3d ref = random_pose(rng), target = random_pose(rng);
@@ -99,7 +98,7 @@ TEST(effector_pose_action, BetweenInvertsApplyForRandomPoses) {
   }
 }
 
-TEST(effector_pose_action, PoseVectorRoundTrip) {
+TEST(PoseAction, PoseVectorRoundTrip) {
   std::mt19937 rng(3);
   const Eigen::Isometry3d T = random_pose(rng);
   const PoseAction v = vtla::pose_to_vector(T);
@@ -109,7 +108,7 @@ TEST(effector_pose_action, PoseVectorRoundTrip) {
   EXPECT_LT((vtla::pose_from_vector(v).matrix() - T.matrix()).norm(), 1e-12);
 }
 
-TEST(effector_pose_action, ChunkStartMakesEveryStepRelativeToTheStart) {
+TEST(PoseAction, ChunkStartMakesEveryStepRelativeToTheStart) {
   const Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
   Eigen::MatrixXd chunk(3, 9);
   for (int k = 0; k < 3; ++k) chunk.row(k) = action(Eigen::Vector3d(0.1, 0, 0), rot(M_PI / 6, Eigen::Vector3d::UnitZ())).transpose();
@@ -122,7 +121,7 @@ TEST(effector_pose_action, ChunkStartMakesEveryStepRelativeToTheStart) {
   }
 }
 
-TEST(effector_pose_action, PreviousIntegratesStepByStep) {
+TEST(PoseAction, PreviousIntegratesStepByStep) {
   const Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
   Eigen::MatrixXd chunk(3, 9);
   for (int k = 0; k < 3; ++k) chunk.row(k) = action(Eigen::Vector3d(0.1, 0, 0), rot(M_PI / 6, Eigen::Vector3d::UnitZ())).transpose();
@@ -134,7 +133,7 @@ TEST(effector_pose_action, PreviousIntegratesStepByStep) {
   }
 }
 
-TEST(effector_pose_action, EncodeChunkInvertsDecodeInBothModes) {
+TEST(PoseAction, EncodeChunkInvertsDecodeInBothModes) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.05, 0.05);
   const Eigen::Isometry3d start = random_pose(rng);
@@ -150,7 +149,7 @@ TEST(effector_pose_action, EncodeChunkInvertsDecodeInBothModes) {
   }
 }
 
-TEST(effector_pose_action, WorkspaceClampsAndPreviousContinuesFromTheClampedPose) {
+TEST(PoseAction, WorkspaceClampsAndPreviousContinuesFromTheClampedPose) {
   const vtla::Workspace ws = vtla::Workspace::from_bounds({-1, -1, -1}, {0.15, 1, 1});
   Eigen::MatrixXd chunk(3, 9);
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
@@ -177,7 +176,7 @@ TEST(effector_pose_action, WorkspaceClampsAndPreviousContinuesFromTheClampedPose
   EXPECT_FALSE(ws.contains(Eigen::Vector3d(0.151, 0, 0)));
 }
 
-TEST(effector_pose_action, WorkspaceBoundsAreValidated) {
+TEST(PoseAction, WorkspaceBoundsAreValidated) {
   EXPECT_NE(error_of([] { vtla::Workspace::from_bounds({0, 0}, {1, 1, 1}, "cfg.yaml:3:1: workspace_min"); }).find("cfg.yaml:3:1"),
             std::string::npos);
   const std::string msg = error_of([] { vtla::Workspace::from_bounds({0, 0.5, 0}, {1, 0.2, 1}); });
@@ -185,7 +184,7 @@ TEST(effector_pose_action, WorkspaceBoundsAreValidated) {
   EXPECT_NE(error_of([] { vtla::Workspace::from_bounds({0, std::nan(""), 0}, {1, 1, 1}); }).find("NaN"), std::string::npos);
 }
 
-TEST(effector_pose_action, NanAndInfNameStepAndDimension) {
+TEST(PoseAction, NanAndInfNameStepAndDimension) {
   const std::vector<std::string> names = {"dx", "dy", "dz", "r6d_0", "r6d_1", "r6d_2", "r6d_3", "r6d_4", "r6d_5", "gripper"};
   Eigen::MatrixXd chunk = Eigen::MatrixXd::Zero(4, 10);
   vtla::check_action_chunk(chunk, names, "ctx");  // all finite: fine
@@ -202,13 +201,13 @@ TEST(effector_pose_action, NanAndInfNameStepAndDimension) {
   EXPECT_NE(msg.find("-Inf"), std::string::npos) << msg;
 }
 
-TEST(effector_pose_action, WrongWidthNamesTheShape) {
+TEST(PoseAction, WrongWidthNamesTheShape) {
   const std::string msg = error_of([] { vtla::check_action_chunk(Eigen::MatrixXd::Zero(5, 7), vtla::pose_action_names(), "ctx"); });
   EXPECT_NE(msg.find("[5, 7]"), std::string::npos) << msg;
   EXPECT_NE(msg.find("[H, 9]"), std::string::npos) << msg;
 }
 
-TEST(effector_pose_action, DegenerateRotationNamesTheStep) {
+TEST(PoseAction, DegenerateRotationNamesTheStep) {
   Eigen::MatrixXd chunk = Eigen::MatrixXd::Zero(3, 9);
   chunk.row(0) << 0, 0, 0, 1, 0, 0, 0, 1, 0;
   chunk.row(1) << 0, 0, 0, 1, 0, 0, 0, 1, 0;
@@ -219,7 +218,7 @@ TEST(effector_pose_action, DegenerateRotationNamesTheStep) {
   EXPECT_NE(msg.find("step 2"), std::string::npos) << msg;
 }
 
-TEST(effector_pose_action, RelativeToParsesAndRejects) {
+TEST(PoseAction, RelativeToParsesAndRejects) {
   EXPECT_EQ(vtla::parse_relative_to("chunk_start"), RelativeTo::ChunkStart);
   EXPECT_EQ(vtla::parse_relative_to("previous"), RelativeTo::Previous);
   EXPECT_NE(error_of([] { vtla::parse_relative_to("absolute", "x.yaml:2:14"); }).find("x.yaml:2:14"), std::string::npos);
