@@ -193,12 +193,17 @@ class Checker {
     if (!type) throw Error(detail::where(v) + "component has no 'type:' key");
     const std::string& name = type->as_string();
     if (!lookup_) return v;
-    const std::optional<ParamSchema> nested = lookup_(name);
-    if (!nested) {  // located at the type value, named after the component's key
-      const std::string at = type->loc().str();
-      throw Error((at.empty() ? "" : at + ": ") + (v.key().empty() ? "" : "key '" + v.key() + "': ") +
-                  "unknown component type '" + name + "'");
+    // Located at the type value, named after the component's key. A lookup may throw its own,
+    // richer error (the registry lists the known types); it gets the same location.
+    const std::string at = type->loc().str();
+    const std::string prefix = (at.empty() ? "" : at + ": ") + (v.key().empty() ? "" : "key '" + v.key() + "': ");
+    std::optional<ParamSchema> nested;
+    try {
+      nested = lookup_(name);
+    } catch (const Error& e) {
+      throw Error(prefix + e.what());
     }
+    if (!nested) throw Error(prefix + "unknown component type '" + name + "'");
     ConfigNode out = Checker(*nested, lookup_).check_block(v);
     ConfigNodeBuilder::relabel(out, v.key());
     return out;

@@ -14,8 +14,9 @@ bad() { echo "FAIL: $*"; fails=$((fails + 1)); }
 # expect_ok NAME PATTERN -- CMD...: CMD exits 0 and its stdout matches the grep -E PATTERN.
 expect_ok() {
   local name=$1 pattern=$2; shift 3
-  local out
-  if ! out=$("$@" 2>"$tmp/err"); then bad "$name: exit $? ($(head -c 300 "$tmp/err"))"; return; fi
+  local out rc=0
+  out=$("$@" 2>"$tmp/err") || rc=$?
+  if [ "$rc" != 0 ]; then bad "$name: exit $rc ($(head -c 300 "$tmp/err"))"; return; fi
   if grep -Eq -- "$pattern" <<<"$out"; then ok; else bad "$name: output lacks /$pattern/:"$'\n'"$out"; fi
 }
 

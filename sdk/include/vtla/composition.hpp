@@ -12,6 +12,7 @@
 
 #include "vtla/core/config.hpp"
 #include "vtla/core/module.hpp"
+#include "vtla/export.hpp"
 
 namespace vtla {
 
@@ -21,20 +22,20 @@ class Fusion;
 class ActionHead;
 class EndEffector;
 
-struct RuntimeOptions {
+struct VTLA_API RuntimeOptions {
   std::string device = "cpu";
   std::string dtype = "float32";
   int threads = 1;  // LibTorch intra-op threads (and OpenBLAS threads, so they don't oversubscribe)
   uint64_t seed = 0;
 };
 
-struct ComposeOptions {
+struct VTLA_API ComposeOptions {
   bool meta = false;         // build every parameter on the `meta` device: count without allocating
   bool random_init = true;   // fresh weights (otherwise the blocks' `init:` sources are loaded)
 };
 
 // One composed module, as inspection shows it.
-struct ModuleInfo {
+struct VTLA_API ModuleInfo {
   std::string name;     // config path, e.g. "policy.encoders.0" or "policy.end_effector"
   std::string kind;     // encoder | fusion | action_head | end_effector
   std::string type;     // dotted plugin type
@@ -45,7 +46,7 @@ struct ModuleInfo {
   std::string summary;  // one line from the object
 };
 
-class Composition {
+class VTLA_API Composition {
  public:
   static Composition compose(const ConfigNode& config, PluginRegistry& registry, const ComposeOptions& options = {});
 
@@ -71,14 +72,14 @@ class Composition {
 };
 
 // Checks the top-level keys and the runtime block of a resolved config (defaults filled).
-ConfigNode check_composition_config(const ConfigNode& config, const PluginRegistry& registry);
-RuntimeOptions runtime_options(const ConfigNode& config);
+VTLA_API ConfigNode check_composition_config(const ConfigNode& config, const PluginRegistry& registry);
+VTLA_API RuntimeOptions runtime_options(const ConfigNode& config);
 // Sets LibTorch intra-/inter-op threads and OpenBLAS threads to options.threads.
-void apply_runtime(const RuntimeOptions& options);
-BuildOptions build_options(const RuntimeOptions& runtime, const ComposeOptions& options);
+VTLA_API void apply_runtime(const RuntimeOptions& options);
+VTLA_API BuildOptions build_options(const RuntimeOptions& runtime, const ComposeOptions& options);
 
 // Human-readable tree and the JSON form {"total_params","trainable_params","modules":[...]}.
-std::string format_inspection(const Composition& composition);
-std::string inspection_json(const Composition& composition);
+VTLA_API std::string format_inspection(const Composition& composition);
+VTLA_API std::string inspection_json(const Composition& composition);
 
 }  // namespace vtla

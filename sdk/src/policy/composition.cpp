@@ -76,8 +76,14 @@ ModuleInfo info_of(const std::string& name, const char* kind, const ConfigNode& 
 ConfigNode check_composition_config(const ConfigNode& config, const PluginRegistry& registry) {
   ConfigNode checked = check_params(config, schema("<variant>", kTopLevel));
   checked.set("runtime", check_params(checked.at("runtime"), schema("runtime", kRuntime)));
-  checked.set("policy", check_params(checked.at("policy"), schema("policy", kPolicy),
-                                     [&registry](const std::string& t) { return registry.schema_of(t); }));
+  // Nested blocks are checked against their plugin's schema here, so every error has its file:line;
+  // an unknown type gets the registry's error, which lists the known types of that kind.
+  auto lookup = [&registry](const std::string& type) -> std::optional<ParamSchema> {
+    if (auto s = registry.schema_of(type)) return s;
+    registry.find(type.substr(0, type.find('.')), type);  // throws the listing
+    return std::nullopt;
+  };
+  checked.set("policy", check_params(checked.at("policy"), schema("policy", kPolicy), lookup));
   return checked;
 }
 
