@@ -10,6 +10,18 @@ namespace vtla {
 
 namespace fs = std::filesystem;
 
+std::vector<std::string> split_search_path(const std::string& list) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= list.size()) {
+    size_t end = list.find(':', start);
+    if (end == std::string::npos) end = list.size();
+    if (end > start) out.push_back(list.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
 std::vector<std::string> default_config_dirs() {
   std::vector<std::string> dirs;
   auto add = [&](const fs::path& p) {
@@ -19,16 +31,8 @@ std::vector<std::string> default_config_dirs() {
     std::string s = (ec ? p : c).string();
     if (std::find(dirs.begin(), dirs.end(), s) == dirs.end()) dirs.push_back(s);
   };
-  if (const char* env = std::getenv("VTLA_CONFIG_PATH")) {
-    std::string s(env);
-    size_t start = 0;
-    while (start <= s.size()) {
-      size_t end = s.find(':', start);
-      if (end == std::string::npos) end = s.size();
-      if (end > start) add(s.substr(start, end - start));
-      start = end + 1;
-    }
-  }
+  if (const char* env = std::getenv("VTLA_CONFIG_PATH"))
+    for (const auto& d : split_search_path(env)) add(d);
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&default_config_dirs), &info) && info.dli_fname) {
     fs::path libdir = fs::absolute(info.dli_fname).parent_path();

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "vtla/core/action_head.hpp"
+#include "vtla/core/config_dirs.hpp"
 #include "vtla/core/encoder.hpp"
 #include "vtla/core/end_effector.hpp"
 #include "vtla/core/error.hpp"
@@ -102,16 +103,8 @@ std::vector<std::string> PluginRegistry::default_search_dirs() {
     std::string c = canonical_or_same(d);
     if (std::find(dirs.begin(), dirs.end(), c) == dirs.end()) dirs.push_back(c);
   };
-  if (const char* env = std::getenv("VTLA_PLUGIN_PATH")) {
-    std::string s(env);
-    size_t start = 0;
-    while (start <= s.size()) {
-      size_t end = s.find(':', start);
-      if (end == std::string::npos) end = s.size();
-      add(s.substr(start, end - start));
-      start = end + 1;
-    }
-  }
+  if (const char* env = std::getenv("VTLA_PLUGIN_PATH"))
+    for (const auto& d : split_search_path(env)) add(d);
   if (auto core = library_dir_of_core(); !core.empty()) add((fs::path(core) / "vtla" / "plugins").string());
 #ifdef VTLA_INSTALL_PLUGIN_DIR
   add(VTLA_INSTALL_PLUGIN_DIR);

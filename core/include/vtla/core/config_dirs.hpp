@@ -12,4 +12,7 @@ namespace vtla {
 
 VTLA_CORE_API std::vector<std::string> default_config_dirs();
 
+// Splits a ':'-separated search path ($VTLA_CONFIG_PATH, $VTLA_PLUGIN_PATH), dropping empty entries.
+VTLA_CORE_API std::vector<std::string> split_search_path(const std::string& list);
+
 }  // namespace vtla
