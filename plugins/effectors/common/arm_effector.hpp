@@ -31,8 +31,9 @@
       .doc("lower corner [x, y, z] (m, root frame) the TCP is clamped to; z = 0 keeps it above the mounting plane"),     \
   vtla::Param("workspace_max", "float_list").def("[0.95, 0.95, 1.1]")                                                     \
       .doc("upper corner [x, y, z] (m, root frame); the default bounds a UR5 + tool's reach"),                           \
-  vtla::Param("solve_ik", "bool").def("false")                                                                             \
-      .doc("also fill arm_q by damped-least-squares IK (seeded with the current arm_q, then the previous step)"),         \
+  vtla::Param("solve_ik", "bool").def("true")                                                                              \
+      .doc("also fill arm_q by damped-least-squares IK (seeded with the current arm_q, then the previous step); "         \
+           "false when a Cartesian controller takes tool_pose"),                                                          \
   vtla::Param("ik_position_tolerance", "float").def("1.0e-5").min(1e-12).doc("IK convergence: position error [m]"),     \
   vtla::Param("ik_rotation_tolerance", "float").def("1.0e-4").min(1e-12).doc("IK convergence: rotation error [rad]"),   \
   vtla::Param("ik_max_iterations", "int").def("300").min(1).max(100000).doc("IK iterations per attempt"),               \

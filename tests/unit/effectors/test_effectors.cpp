@@ -246,7 +246,7 @@ TEST(ParallelGripper, WrongStateSizesNameTheShapes) {
 // decode / encode_action
 
 TEST(ParallelGripper, RoundTripRandomActions) {
-  auto ee = gripper();
+  auto ee = gripper("solve_ik: false\n");
   std::mt19937 rng(42);
   const vtla::RobotState s = home_state(*ee);
   const Eigen::MatrixXd chunk = random_chunk(*ee, 32, rng);
@@ -254,7 +254,7 @@ TEST(ParallelGripper, RoundTripRandomActions) {
   ASSERT_EQ(cmds.size(), 32u);
   for (int k = 0; k < 32; ++k) {
     ASSERT_FALSE(cmds[k].clamped) << "step " << k;
-    EXPECT_TRUE(cmds[k].arm_q.size() == 0);  // solve_ik is off by default
+    EXPECT_EQ(cmds[k].arm_q.size(), 0);  // solve_ik: false leaves arm_q empty
     EXPECT_NEAR(cmds[k].gripper_width, chunk(k, 9), 1e-15);
     ASSERT_EQ(cmds[k].effector_q.size(), 2);
     EXPECT_NEAR(cmds[k].effector_q.sum(), chunk(k, 9), 1e-12);  // each finger half the opening
@@ -265,7 +265,7 @@ TEST(ParallelGripper, RoundTripRandomActions) {
 }
 
 TEST(DexterousHand, RoundTripRandomActions) {
-  auto ee = hand();
+  auto ee = hand("solve_ik: false\n");
   std::mt19937 rng(43);
   const vtla::RobotState s = home_state(*ee);
   const Eigen::MatrixXd chunk = random_chunk(*ee, 32, rng);
@@ -491,9 +491,10 @@ void check_ik(const vtla::EndEffector& ee, const vtla::RobotState& s) {
 }
 
 TEST(ParallelGripper, SolveIkReachesTheCommandedPoses) {
-  auto ee = gripper("solve_ik: true\n");
+  auto ee = gripper();  // solve_ik is on by default
   check_ik(*ee, home_state(*ee));
   EXPECT_HAS(ee->summary(), "IK on");
+  EXPECT_HAS(gripper("solve_ik: false\n")->summary(), "IK off");
 }
 
 TEST(DexterousHand, SolveIkReachesTheCommandedPoses) {
