@@ -47,6 +47,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 include(cmake/VtlaPlugin.cmake)
 

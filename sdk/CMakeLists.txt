@@ -11,6 +11,8 @@ target_include_directories(vtla PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(vtla PRIVATE VTLA_SDK_BUILDING)
-target_link_libraries(vtla PUBLIC vtla::core PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_include_directories(vtla PRIVATE ${OpenCV_INCLUDE_DIRS} ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(vtla PUBLIC vtla::core
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS})
 install(TARGETS vtla EXPORT VtlaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
