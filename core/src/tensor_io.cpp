@@ -1,5 +1,6 @@
 #include "vtla/core/tensor_io.hpp"
 
+#include <cstdint>
 #include <cstring>
 #include <new>
 #include <vector>
@@ -50,6 +51,14 @@ std::string torch_dtype_name(torch::Dtype d) { return std::string(c10::toString(
 
 torch::Tensor load_one(const SafetensorsEntry& e, std::optional<torch::Dtype> to) {
   const bool is_bool = e.dtype == StDtype::BOOL;
+  const bool aligned = reinterpret_cast<uintptr_t>(e.data) % dtype_size(e.dtype) == 0;
+  if (to && is_float(e.dtype) && torch_dtype(e.dtype) != *to && aligned && e.nbytes() > 0) {
+    // One pass: convert straight out of the (read-only) mapping into an owning tensor of the
+    // target dtype, instead of copying first and converting after.
+    torch::Tensor view = torch::from_blob(const_cast<std::byte*>(e.data), e.shape,
+                                          torch::TensorOptions().dtype(torch_dtype(e.dtype)));
+    return view.to(*to);
+  }
   // BOOL is read as bytes and normalised, so a file with bytes other than 0/1 cannot produce
   // torch bool tensors with out-of-range values.
   torch::Tensor t = torch::empty(e.shape, torch::TensorOptions().dtype(is_bool ? torch::kUInt8 : torch_dtype(e.dtype)));

@@ -1,0 +1,13 @@
+# Google Benchmark programs (configure with -DVTLA_BUILD_BENCH=ON). Each prints the threads and
+# BLAS it ran with; bench/run puts them beside their Python twins in bench/reference/.
+find_package(benchmark REQUIRED)
+
+function(vtla_add_bench name)
+  add_executable(${name} ${ARGN} bench_context.cpp)
+  target_link_libraries(${name} PRIVATE vtla::core benchmark::benchmark ${CMAKE_DL_LIBS})
+  set_target_properties(${name} PROPERTIES BUILD_RPATH "${CMAKE_BINARY_DIR}/lib")
+endfunction()
+
+vtla_add_bench(bench_safetensors bench_safetensors.cpp)
+vtla_add_bench(bench_kinematics bench_kinematics.cpp)
+target_compile_definitions(bench_kinematics PRIVATE VTLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
