@@ -10,6 +10,7 @@ function(vtla_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE vtla::core GTest::gtest GTest::gtest_main ${ARG_LINK})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     VTLA_FIXTURES_DIR="${VTLA_FIXTURES_DIR}" VTLA_SOURCE_DIR="${VTLA_SOURCE_DIR}"
     VTLA_BINARY_DIR="${CMAKE_BINARY_DIR}" VTLA_PLUGIN_DIR="${VTLA_PLUGIN_OUTPUT_DIR}")

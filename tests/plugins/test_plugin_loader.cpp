@@ -4,6 +4,8 @@
 #include <stdlib.h>
 
 #include <gtest/gtest.h>
+
+#include "error_of.hpp"
 #include <torch/torch.h>
 
 #include "vtla/core/config.hpp"
@@ -17,17 +19,7 @@ namespace {
 const std::string kGood = std::string(VTLA_TEST_GOOD_DIR) + "/libvtla_test_good.so";
 std::string broken(const std::string& name) { return std::string(VTLA_TEST_BROKEN_DIR) + "/libvtla_broken_" + name + ".so"; }
 
-// Runs `f`, expects a vtla::Error, returns its message.
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const vtla::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected vtla::Error";
-  return {};
-}
+using vtla::test::error_of;
 
 vtla::ConfigNode block(const std::string& yaml) { return vtla::parse_yaml(yaml, "test.yaml"); }
 

@@ -1,6 +1,8 @@
 // vtla::Module: state dicts, strict loading (shape errors name the key), dtype conversion on load,
 // parameter counting on the meta device.
 #include <gtest/gtest.h>
+
+#include "error_of.hpp"
 #include <torch/torch.h>
 
 #include "vtla/core/error.hpp"
@@ -25,16 +27,9 @@ struct Net : vtla::Module {
   std::shared_ptr<Block> a, b;
 };
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const vtla::Error& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
-
 }  // namespace
+
+using vtla::test::error_of;
 
 TEST(Module, StateDictHasDottedNamesOfParametersAndBuffers) {
   Net net;

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
+
 #include "vtla/core/config.hpp"
 #include "vtla/core/end_effector.hpp"
 #include "vtla/core/error.hpp"
@@ -21,16 +23,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const vtla::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected vtla::Error";
-  return {};
-}
+using vtla::test::error_of;
 
 #define EXPECT_HAS(haystack, needle)                                                   \
   do {                                                                                 \

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
+
 #include "vtla/core/error.hpp"
 #include "vtla/core/pose_action.hpp"
 #include "vtla/core/rotation6d.hpp"
@@ -15,16 +17,7 @@ namespace {
 using vtla::PoseAction;
 using vtla::RelativeTo;
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const vtla::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected vtla::Error";
-  return {};
-}
+using vtla::test::error_of;
 
 Eigen::Matrix3d random_rotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
