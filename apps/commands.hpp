@@ -18,6 +18,7 @@ void add_config_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
+void add_tactile_command(CLI::App& app);
 
 // Shared helpers (common.cpp).
 // A registry with every plugin found on the default search path.

@@ -76,6 +76,35 @@ expect_error robot.ik.unreachable "no solution" -- "$vtla" robot ik configs/robo
 expect_error robot.ik.pose "needs 7 values" -- "$vtla" robot ik configs/robots/ur5.urdf --tip tool0 --pose 1,2,3
 expect_error robot.missing "nope.urdf" -- "$vtla" robot info nope.urdf
 
+# tactile layout / render
+expect_ok tactile.layout "^pad left_pad taxels 54 grid 9x6$" -- "$vtla" tactile layout configs/sensors/paxini_gripper.yaml
+expect_ok tactile.layout.order "^pad palm_lower_pad taxels 168 grid 7x24$" -- "$vtla" tactile layout configs/sensors/paxini_hand.yaml
+out=$("$vtla" tactile layout configs/sensors/paxini_hand.yaml 2>&1)
+if [ "$(wc -l <<<"$out")" = 11 ] && [ "$(head -1 <<<"$out")" = "pad index_tip_pad taxels 35 grid 7x5" ]; then ok; else bad "tactile.layout.hand: $out"; fi
+expect_ok tactile.render "tactile image 64x64" -- "$vtla" tactile render --forces "$fixtures/tactile/gripper_press.csv" \
+  --layout configs/sensors/paxini_gripper.yaml --size 64 --out "$tmp/grip.png" --raw "$tmp/grip.safetensors"
+if [ -s "$tmp/grip.png" ] && [ "$(head -c 8 "$tmp/grip.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]; then ok; else bad "tactile.render: no PNG"; fi
+expect_ok tactile.raw "^image +U8 +\[64, 64, 3\]" -- "$vtla" weights inspect "$tmp/grip.safetensors"
+expect_ok tactile.raw.meta "mode: fixed" -- "$vtla" weights inspect "$tmp/grip.safetensors"
+expect_ok tactile.render.hand "tactile image 224x224 \(11 pads, 824 taxels, canvas 37x24, per_frame, linear\)" -- \
+  "$vtla" tactile render --forces "$fixtures/tactile/hand_grasp.csv" --layout configs/sensors/paxini_hand.yaml \
+  --out "$tmp/hand.png" --mode per_frame --interp linear --view rgb --raw "$tmp/hand.safetensors"
+expect_ok tactile.raw.hand "^image +U8 +\[224, 224, 3\]" -- "$vtla" weights inspect "$tmp/hand.safetensors"
+grep -v '^right_pad' "$fixtures/tactile/gripper_press.csv" >"$tmp/nopad.csv"
+expect_error tactile.missing.pad "nopad.csv: pad 'right_pad' is missing" -- "$vtla" tactile render --forces "$tmp/nopad.csv" \
+  --layout configs/sensors/paxini_gripper.yaml --size 32 --out "$tmp/x.png"
+grep -v '^left_pad,17,' "$fixtures/tactile/gripper_press.csv" >"$tmp/notaxel.csv"
+expect_error tactile.missing.taxel "notaxel.csv: pad 'left_pad' taxel 17 is missing" -- "$vtla" tactile render --forces "$tmp/notaxel.csv" \
+  --layout configs/sensors/paxini_gripper.yaml --size 32 --out "$tmp/x.png"
+sed 's/^left_pad,3,.*/left_pad,3,0,nan,1/' "$fixtures/tactile/gripper_press.csv" >"$tmp/nan.csv"
+expect_error tactile.nan "nan.csv:5: pad 'left_pad' taxel 3: fy is not finite" -- "$vtla" tactile render --forces "$tmp/nan.csv" \
+  --layout configs/sensors/paxini_gripper.yaml --size 32 --out "$tmp/x.png"
+expect_error tactile.mode "unknown mode 'auto'" -- "$vtla" tactile render --forces "$fixtures/tactile/gripper_press.csv" \
+  --layout configs/sensors/paxini_gripper.yaml --size 32 --out "$tmp/x.png" --mode auto
+if [ ! -e "$tmp/x.png" ]; then ok; else bad "tactile: a failed render left $tmp/x.png"; fi
+printf 'name: x\npads:\n  - {name: a, grid: [2, 2], pitch_mm: 3, at: [0, 0], colour: red}\n' >"$tmp/badlayout.yaml"
+expect_error tactile.layout.bad "badlayout.yaml:3:.*unknown key 'colour'" -- "$vtla" tactile layout "$tmp/badlayout.yaml"
+
 # IK round trip: FK of the IK solution reproduces the target translation.
 q=$("$vtla" robot ik configs/robots/ur5.urdf --tip tool0 --pose 0.4,0.2,0.3,0,1,0,0 2>/dev/null)
 fk=$("$vtla" robot fk configs/robots/ur5.urdf --tip tool0 --q "$q" 2>/dev/null | awk 'NR<=3 {printf "%s ", $4}')
