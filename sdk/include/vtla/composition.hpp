@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "vtla/core/config.hpp"
-#include "vtla/core/module.hpp"
+#include "vtla/core/build_options.hpp"
 #include "vtla/export.hpp"
 
 namespace vtla {
