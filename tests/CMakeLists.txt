@@ -20,7 +20,7 @@ function(vtla_add_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=" TIMEOUT 600)
 endfunction()
 
-foreach(area core config safetensors kinematics effectors)
+foreach(area core config safetensors kinematics effectors data)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/CMakeLists.txt)
     add_subdirectory(unit/${area})
   endif()

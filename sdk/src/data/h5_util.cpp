@@ -1,0 +1,282 @@
+#include "h5_util.hpp"
+
+#include <cstring>
+#include <mutex>
+
+#include "vtla/core/error.hpp"
+
+namespace vtla::data::h5 {
+
+void quiet() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+namespace {
+
+herr_t walk_cb(unsigned /*n*/, const H5E_error2_t* err, void* client) {
+  auto* out = static_cast<std::string*>(client);
+  if (err && err->desc && *err->desc) *out = err->desc;  // walking downward: the last one is the root cause
+  return 0;
+}
+
+}  // namespace
+
+std::string last_error() {
+  std::string desc;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, walk_cb, &desc);
+  H5Eclear2(H5E_DEFAULT);
+  return desc;
+}
+
+void fail(const std::string& file, const std::string& obj, const std::string& what) {
+  const std::string cause = last_error();
+  throw Error(file + ":" + obj, cause.empty() ? what : what + " (" + cause + ")");
+}
+
+void Hid::reset() {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_GROUP: H5Gclose(id_); break;
+    case H5I_DATASET: H5Dclose(id_); break;
+    case H5I_DATASPACE: H5Sclose(id_); break;
+    case H5I_DATATYPE: H5Tclose(id_); break;
+    case H5I_ATTR: H5Aclose(id_); break;
+    case H5I_GENPROP_LST: H5Pclose(id_); break;
+    default: break;
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  // H5Lexists fails (rather than returning false) when an intermediate group is missing, so walk
+  // the path one component at a time.
+  std::string prefix;
+  size_t start = 0;
+  while (start <= path.size()) {
+    size_t slash = path.find('/', start);
+    if (slash == std::string::npos) slash = path.size();
+    if (slash > start) {
+      prefix += (prefix.empty() ? "" : "/") + path.substr(start, slash - start);
+      if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) {
+        H5Eclear2(H5E_DEFAULT);
+        return false;
+      }
+    }
+    start = slash + 1;
+  }
+  return true;
+}
+
+namespace {
+
+herr_t iter_cb(hid_t /*g*/, const char* name, const H5L_info_t* /*info*/, void* client) {
+  static_cast<std::vector<std::string>*>(client)->emplace_back(name);
+  return 0;
+}
+
+}  // namespace
+
+std::vector<std::string> children(hid_t group, const std::string& file, const std::string& where) {
+  std::vector<std::string> names;
+  if (H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, iter_cb, &names) < 0)
+    fail(file, where, "cannot list group");
+  return names;
+}
+
+namespace {
+
+Hid scalar_space() { return Hid(H5Screate(H5S_SCALAR)); }
+
+void write_attr(hid_t obj, const char* name, hid_t type, const void* value, const std::string& file,
+                const std::string& where) {
+  if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+  Hid space = scalar_space();
+  Hid attr(H5Acreate2(obj, name, type, space.get(), H5P_DEFAULT, H5P_DEFAULT));
+  if (!attr.valid()) fail(file, where, std::string("cannot create attribute '") + name + "'");
+  if (H5Awrite(attr.get(), type, value) < 0) fail(file, where, std::string("cannot write attribute '") + name + "'");
+}
+
+Hid open_attr(hid_t obj, const char* name, const std::string& file, const std::string& where) {
+  if (H5Aexists(obj, name) <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw Error(file + ":" + where, std::string("missing attribute '") + name + "'");
+  }
+  Hid attr(H5Aopen(obj, name, H5P_DEFAULT));
+  if (!attr.valid()) fail(file, where, std::string("cannot open attribute '") + name + "'");
+  return attr;
+}
+
+}  // namespace
+
+void write_attr_string(hid_t obj, const char* name, const std::string& value, const std::string& file,
+                       const std::string& where) {
+  // Fixed-length, NUL-terminated ASCII/UTF-8 (what h5py reads back as str/bytes alike).
+  Hid type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), value.size() + 1);
+  H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  write_attr(obj, name, type.get(), value.c_str(), file, where);
+}
+
+void write_attr_int(hid_t obj, const char* name, int64_t value, const std::string& file, const std::string& where) {
+  write_attr(obj, name, H5T_NATIVE_INT64, &value, file, where);
+}
+
+void write_attr_double(hid_t obj, const char* name, double value, const std::string& file, const std::string& where) {
+  write_attr(obj, name, H5T_NATIVE_DOUBLE, &value, file, where);
+}
+
+bool has_attr(hid_t obj, const char* name) {
+  const htri_t r = H5Aexists(obj, name);
+  if (r < 0) H5Eclear2(H5E_DEFAULT);
+  return r > 0;
+}
+
+std::string read_attr_string(hid_t obj, const char* name, const std::string& file, const std::string& where) {
+  Hid attr = open_attr(obj, name, file, where);
+  Hid ftype(H5Aget_type(attr.get()));
+  const std::string what = std::string("attribute '") + name + "'";
+  if (H5Tget_class(ftype.get()) != H5T_STRING) throw Error(file + ":" + where, what + " is not a string");
+  if (H5Tis_variable_str(ftype.get()) > 0) {
+    Hid mtype(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mtype.get(), H5T_VARIABLE);
+    H5Tset_cset(mtype.get(), H5Tget_cset(ftype.get()));
+    char* s = nullptr;
+    if (H5Aread(attr.get(), mtype.get(), &s) < 0) fail(file, where, "cannot read " + what);
+    std::string out = s ? s : "";
+    Hid space(H5Aget_space(attr.get()));
+    H5Dvlen_reclaim(mtype.get(), space.get(), H5P_DEFAULT, &s);
+    return out;
+  }
+  const size_t n = H5Tget_size(ftype.get());
+  std::string buf(n, '\0');
+  if (H5Aread(attr.get(), ftype.get(), buf.data()) < 0) fail(file, where, "cannot read " + what);
+  const size_t nul = buf.find('\0');
+  if (nul != std::string::npos) buf.resize(nul);
+  while (!buf.empty() && buf.back() == ' ') buf.pop_back();  // H5T_STR_SPACEPAD
+  return buf;
+}
+
+int64_t read_attr_int(hid_t obj, const char* name, const std::string& file, const std::string& where) {
+  Hid attr = open_attr(obj, name, file, where);
+  Hid ftype(H5Aget_type(attr.get()));
+  const std::string what = std::string("attribute '") + name + "'";
+  const H5T_class_t cls = H5Tget_class(ftype.get());
+  if (cls == H5T_ENUM) {
+    // h5py stores numpy bools as an int8 enum {FALSE, TRUE}: read the native enum, then decode its
+    // base integer by size and sign.
+    Hid base(H5Tget_super(ftype.get()));
+    Hid mtype(H5Tget_native_type(ftype.get(), H5T_DIR_ASCEND));
+    const size_t size = H5Tget_size(mtype.get());
+    const bool is_signed = H5Tget_sign(base.get()) == H5T_SGN_2;
+    if (size > 8) throw Error(file + ":" + where, what + " is an enum wider than 64 bits");
+    unsigned char buf[8] = {0};
+    if (H5Aread(attr.get(), mtype.get(), buf) < 0) fail(file, where, "cannot read " + what);
+    switch (size) {
+      case 1: { int8_t s; uint8_t u; std::memcpy(&s, buf, 1); std::memcpy(&u, buf, 1); return is_signed ? s : u; }
+      case 2: { int16_t s; uint16_t u; std::memcpy(&s, buf, 2); std::memcpy(&u, buf, 2); return is_signed ? s : u; }
+      case 4: { int32_t s; uint32_t u; std::memcpy(&s, buf, 4); std::memcpy(&u, buf, 4); return is_signed ? s : static_cast<int64_t>(u); }
+      default: { int64_t s; std::memcpy(&s, buf, 8); return s; }
+    }
+  }
+  if (cls == H5T_INTEGER) {
+    int64_t v = 0;
+    if (H5Aread(attr.get(), H5T_NATIVE_INT64, &v) < 0) fail(file, where, "cannot read " + what);
+    return v;
+  }
+  if (cls == H5T_FLOAT) {
+    double v = 0;
+    if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail(file, where, "cannot read " + what);
+    return static_cast<int64_t>(v);
+  }
+  throw Error(file + ":" + where, what + " is not a number");
+}
+
+double read_attr_double(hid_t obj, const char* name, const std::string& file, const std::string& where) {
+  Hid attr = open_attr(obj, name, file, where);
+  Hid ftype(H5Aget_type(attr.get()));
+  const H5T_class_t cls = H5Tget_class(ftype.get());
+  const std::string what = std::string("attribute '") + name + "'";
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER) throw Error(file + ":" + where, what + " is not a number");
+  double v = 0;
+  if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail(file, where, "cannot read " + what);
+  return v;
+}
+
+void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t mem_type,
+                   const std::vector<int64_t>& shape, const void* data, int gzip_level,
+                   const std::string& file, const std::string& where) {
+  std::vector<hsize_t> dims(shape.begin(), shape.end());
+  Hid space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
+  Hid dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  if (gzip_level > 0 && !dims.empty() && dims[0] > 0 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+    std::vector<hsize_t> chunk = dims;
+    chunk[0] = 1;  // one time step per chunk: random access by t reads one chunk
+    for (hsize_t d : chunk)
+      if (d == 0) chunk.clear();
+    if (!chunk.empty()) {
+      H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
+      H5Pset_deflate(dcpl.get(), static_cast<unsigned>(gzip_level));
+    }
+  }
+  Hid ds(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT));
+  if (!ds.valid()) fail(file, where + "/" + name, "cannot create dataset");
+  if (H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    fail(file, where + "/" + name, "cannot write dataset");
+}
+
+namespace {
+
+Hid open_dataset(hid_t parent, const std::string& name, const std::string& file, const std::string& where) {
+  if (!exists(parent, name)) throw Error(file + ":" + where + "/" + name, "missing dataset");
+  Hid ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
+  if (!ds.valid()) fail(file, where + "/" + name, "cannot open dataset");
+  return ds;
+}
+
+std::vector<int64_t> shape_of(hid_t ds) {
+  Hid space(H5Dget_space(ds));
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> dims(rank > 0 ? static_cast<size_t>(rank) : 0);
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return {dims.begin(), dims.end()};
+}
+
+template <typename T>
+std::vector<int64_t> read_impl(hid_t parent, const std::string& name, std::vector<T>& out, hid_t mem_type,
+                               bool allow_float, const std::string& file, const std::string& where) {
+  Hid ds = open_dataset(parent, name, file, where);
+  const std::string path = where + "/" + name;
+  Hid ftype(H5Dget_type(ds.get()));
+  const H5T_class_t cls = H5Tget_class(ftype.get());
+  if (cls != H5T_INTEGER && !(allow_float && cls == H5T_FLOAT))
+    throw Error(file + ":" + path, allow_float ? "expected a numeric dataset" : "expected an integer (uint8) dataset");
+  std::vector<int64_t> shape = shape_of(ds.get());
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  out.resize(static_cast<size_t>(n));
+  if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail(file, path, "cannot read dataset");
+  return shape;
+}
+
+}  // namespace
+
+std::vector<int64_t> dataset_shape(hid_t parent, const std::string& name, const std::string& file, const std::string& where) {
+  Hid ds = open_dataset(parent, name, file, where);
+  return shape_of(ds.get());
+}
+
+std::vector<int64_t> read_float(hid_t parent, const std::string& name, std::vector<float>& out,
+                                const std::string& file, const std::string& where) {
+  return read_impl(parent, name, out, H5T_NATIVE_FLOAT, true, file, where);
+}
+
+std::vector<int64_t> read_u8(hid_t parent, const std::string& name, std::vector<uint8_t>& out,
+                             const std::string& file, const std::string& where) {
+  return read_impl(parent, name, out, H5T_NATIVE_UINT8, false, file, where);
+}
+
+}  // namespace vtla::data::h5
