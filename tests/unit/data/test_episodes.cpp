@@ -195,6 +195,64 @@ TEST_F(EpisodeFile, MissingDatasetAndAttributeNameTheHdf5Path) {
   expect_error([&] { r.read("demo_7"); }, {p, "/data/demo_7", "no such demo"});
 }
 
+// A file as h5py would write it from numpy: variable-length string attributes, success as numpy's
+// bool (an int8 enum FALSE/TRUE), f64 state and actions, no format attributes.
+TEST_F(EpisodeFile, ReadsH5pyStyleFiles) {
+  const std::string p = path("h5py.hdf5");
+  const hid_t f = H5Fcreate(p.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t data = H5Gcreate2(f, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t demo = H5Gcreate2(data, "demo_0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t obs = H5Gcreate2(demo, "obs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const double values[6] = {0.5, 1.5, 2.5, 3.5, 4.5, 5.5};
+  const hsize_t dims[2] = {3, 2};
+  const hid_t space = H5Screate_simple(2, dims, nullptr);
+  for (hid_t parent : {demo, obs}) {
+    const hid_t ds = H5Dcreate2(parent, parent == demo ? "actions" : "state", H5T_IEEE_F64LE, space, H5P_DEFAULT,
+                                H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values);
+    H5Dclose(ds);
+  }
+  const hid_t scalar = H5Screate(H5S_SCALAR);
+  const hid_t vstr = H5Tcopy(H5T_C_S1);
+  H5Tset_size(vstr, H5T_VARIABLE);
+  const char* prompt = "fold the towel";
+  const hid_t a1 = H5Acreate2(demo, "prompt", vstr, scalar, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a1, vstr, &prompt);
+  H5Aclose(a1);
+  const hid_t boolean = H5Tenum_create(H5T_NATIVE_INT8);
+  int8_t v = 0;
+  H5Tenum_insert(boolean, "FALSE", &v);
+  v = 1;
+  H5Tenum_insert(boolean, "TRUE", &v);
+  const hid_t a2 = H5Acreate2(demo, "success", boolean, scalar, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a2, boolean, &v);
+  H5Aclose(a2);
+  const double fps = 15;
+  const hid_t a3 = H5Acreate2(demo, "fps", H5T_IEEE_F64LE, scalar, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a3, H5T_NATIVE_DOUBLE, &fps);
+  H5Aclose(a3);
+  H5Tclose(boolean);
+  H5Tclose(vstr);
+  H5Sclose(scalar);
+  H5Sclose(space);
+  H5Gclose(obs);
+  H5Gclose(demo);
+  H5Gclose(data);
+  H5Fclose(f);
+
+  EpisodeReader r(p);
+  EXPECT_EQ(r.format_version(), 0);
+  EXPECT_EQ(r.env(), "");
+  const Episode ep = r.read("demo_0");
+  EXPECT_EQ(ep.attrs.prompt, "fold the towel");
+  EXPECT_TRUE(ep.attrs.success);
+  EXPECT_EQ(ep.attrs.fps, 15.0);
+  EXPECT_EQ(ep.attrs.task, "");
+  EXPECT_EQ(ep.state.data, (std::vector<float>{0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f}));
+  EXPECT_EQ(ep.actions.shape, (std::vector<int64_t>{3, 2}));
+  EXPECT_TRUE(ep.tactile.empty());
+}
+
 TEST_F(EpisodeFile, FileWithoutDataGroupIsRejected) {
   const std::string p = path("empty.hdf5");
   const hid_t f = H5Fcreate(p.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
