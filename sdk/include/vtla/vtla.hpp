@@ -13,3 +13,8 @@
 #include "vtla/core/rotation6d.hpp"
 #include "vtla/core/version.hpp"
 #include "vtla/composition.hpp"
+// Data formats (docs/data.md): episode HDF5, the training dataset, normalisation stats, ObjTac.
+#include "vtla/episode_dataset.hpp"
+#include "vtla/episodes.hpp"
+#include "vtla/norm_stats.hpp"
+#include "vtla/objtac.hpp"

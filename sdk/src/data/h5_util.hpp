@@ -65,8 +65,8 @@ void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t
                    const std::string& file, const std::string& where);
 // Shape of dataset `name` under `parent`; an Error naming the path when absent.
 std::vector<int64_t> dataset_shape(hid_t parent, const std::string& name, const std::string& file, const std::string& where);
-// Reads a whole float-class or integer-class dataset into `out` (converted to float / uint8).
-// `want_class` is H5T_FLOAT (any float or integer accepted and converted) or H5T_INTEGER (images).
+// Read a whole dataset into `out`: read_float accepts any float or integer class and converts to
+// f32 (f64 recordings read as is); read_u8 accepts integer classes only (images). Return the shape.
 std::vector<int64_t> read_float(hid_t parent, const std::string& name, std::vector<float>& out,
                                 const std::string& file, const std::string& where);
 std::vector<int64_t> read_u8(hid_t parent, const std::string& name, std::vector<uint8_t>& out,
