@@ -49,6 +49,11 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(HDF5 REQUIRED COMPONENTS C)
+if(VTLA_WITH_SIM)
+  # The simulator parts of libvtla (sdk/src/sim, docs/sim.md): MuJoCo 2.2 and headless EGL.
+  find_package(mujoco REQUIRED)
+  find_package(OpenGL REQUIRED COMPONENTS EGL)
+endif()
 
 include(cmake/VtlaPlugin.cmake)
 

@@ -1,5 +1,9 @@
 # libvtla: the public facade (composition, inspection, ...) that apps and third parties use.
 file(GLOB_RECURSE VTLA_SDK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# src/sim (MuJoCo scenes, taxel sensing, EGL rendering) is built only with VTLA_WITH_SIM.
+if(NOT VTLA_WITH_SIM)
+  list(FILTER VTLA_SDK_SOURCES EXCLUDE REGEX "/src/sim/")
+endif()
 if(NOT VTLA_SDK_SOURCES)
   return()
 endif()
@@ -14,5 +18,12 @@ target_compile_definitions(vtla PRIVATE VTLA_SDK_BUILDING)
 target_include_directories(vtla PRIVATE ${OpenCV_INCLUDE_DIRS} ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(vtla PUBLIC vtla::core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS})
+if(VTLA_WITH_SIM)
+  target_link_libraries(vtla PRIVATE mujoco::mujoco OpenGL::EGL)
+endif()
 install(TARGETS vtla EXPORT VtlaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(VTLA_WITH_SIM)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+else()
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN sim.hpp EXCLUDE)
+endif()

@@ -1,0 +1,260 @@
+#pragma once
+// MuJoCo infrastructure (docs/sim.md): scenes loaded from MJCF (or URDF), taxel sensing from
+// contacts, and headless offscreen rendering through EGL. Built into libvtla when VTLA_WITH_SIM is
+// ON. This header includes neither MuJoCo nor EGL: every class keeps its MuJoCo state behind a
+// pointer, and model()/data() hand out MuJoCo's own structs (declared here only by name) to code
+// that includes <mujoco/mujoco.h> itself.
+//
+//   sim::Scene scene = sim::Scene::load("scene.xml");            // vtla::Error naming the file
+//   sim::TaxelPad pad = sim::TaxelPad::on_geom(scene, "pad", {9, 6, 0.0033});
+//   scene.step(500);
+//   std::vector<tactile::Force3> f = pad.forces(scene);          // N per taxel, pad frame
+//   sim::Renderer cam(scene, 64, 48);                            // sim::EglError when no EGL
+//   sim::CameraImage img = cam.render(scene, "front");           // RGB + depth in metres
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vtla/core/error.hpp"
+#include "vtla/export.hpp"
+#include "vtla/tactile.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace vtla::sim {
+
+using Vec3 = std::array<double, 3>;
+using Mat3 = std::array<double, 9>;  // row-major, as MuJoCo's xmat: columns are the frame's axes
+
+// MuJoCo's fatal errors (mju_error) normally print and exit the process. The SDK installs a handler
+// the first time a Scene is made (or when this is called): an error becomes a vtla::Error thrown
+// from the MuJoCo call, and a warning (mju_warning) is recorded for take_mujoco_warnings().
+// After a thrown MuJoCo error the Scene it came from may be inconsistent: discard it.
+VTLA_API void install_mujoco_handlers();
+// The MuJoCo warnings recorded on this thread since the last call (oldest first, at most 100).
+VTLA_API std::vector<std::string> take_mujoco_warnings();
+
+// A compiled MuJoCo model and its simulation state.
+class VTLA_API Scene {
+ public:
+  // Loads an MJCF file, or a URDF (mj_loadXML reads both). Relative asset paths resolve against the
+  // file's directory. A parse or compile error is a vtla::Error naming the file with MuJoCo's message.
+  static Scene load(const std::string& path);
+  // Loads one of the project's URDFs (configs/robots) keeping every link as its own body: MuJoCo
+  // fuses fixed-joint links (the tactile pads, tcp) into their parents by default, so unless the
+  // file already has a <mujoco> extension element, <mujoco><compiler fusestatic="false"/></mujoco>
+  // is inserted after <robot>. The root link is welded to the world. Errors name the file.
+  static Scene load_urdf(const std::string& path);
+  // Compiles MJCF text; `name` stands for the file in error messages.
+  static Scene from_xml(const std::string& xml, const std::string& name = "<string>");
+
+  Scene(Scene&&) noexcept;
+  Scene& operator=(Scene&&) noexcept;
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+  ~Scene();
+
+  const std::string& source() const noexcept;  // the file (or the name given to from_xml)
+
+  void step(int n = 1);  // mj_step n times
+  void forward();        // mj_forward: positions, contacts and forces without advancing time
+  void reset();          // mj_resetData: the model's initial state; clears the warning record
+  double time() const;
+  double timestep() const;
+
+  // Ids by name. An unknown name is an Error that lists the names the model has.
+  int body(const std::string& name) const;
+  int geom(const std::string& name) const;
+  int site(const std::string& name) const;
+  int camera(const std::string& name) const;
+  int joint(const std::string& name) const;
+  int actuator(const std::string& name) const;
+  std::string body_name(int id) const;
+  std::string geom_name(int id) const;  // "" for an unnamed geom
+  int geom_body(int geom) const;        // the body a geom belongs to
+  int body_count() const;
+  int geom_count() const;
+
+  // World poses after the last step/forward.
+  Vec3 body_pos(int body) const;
+  Mat3 body_xmat(int body) const;
+  Vec3 geom_pos(int geom) const;
+  Mat3 geom_xmat(int geom) const;
+  Vec3 site_pos(int site) const;
+  // Linear velocity of a body's frame origin in world coordinates.
+  Vec3 body_linear_velocity(int body) const;
+  double body_mass(int body) const;
+  Vec3 gravity() const;
+
+  // State and inputs (sizes checked: a wrong length is an Error).
+  std::vector<double> qpos() const;
+  std::vector<double> qvel() const;
+  void set_qpos(const std::vector<double>& q);
+  void set_qvel(const std::vector<double>& v);
+  void set_ctrl(const std::vector<double>& u);
+  // A mocap body's pose (quaternion w, x, y, z). Error for a body that is not mocap.
+  void set_mocap_pose(int body, const Vec3& pos, const std::array<double, 4>& quat = {1, 0, 0, 0});
+  // An external force/torque on a body at its centre of mass, world frame (mjData.xfrc_applied).
+  void set_applied_force(int body, const Vec3& force, const Vec3& torque = {0, 0, 0});
+
+  int contact_count() const;
+
+  // MuJoCo's warnings for this scene: mjData.warning counters that fired (e.g. "bad qacc (x3,
+  // last at dof 2)") plus the messages the warning handler recorded while this scene stepped.
+  // MuJoCo itself resets the state when accelerations blow up, so a run can look fine afterwards;
+  // diverged() says whether that happened (or a state component is NaN/Inf) since the last reset.
+  std::vector<std::string> warnings() const;
+  bool diverged() const;
+  // Error listing the warnings when diverged(); a no-op otherwise.
+  void check_stable() const;
+
+  // MuJoCo's structs, for code that includes <mujoco/mujoco.h>.
+  mjModel_* model() noexcept;
+  const mjModel_* model() const noexcept;
+  mjData_* data() noexcept;
+  const mjData_* data() const noexcept;
+
+  struct Impl;
+
+ private:
+  explicit Scene(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// A rectangular taxel grid in a pad's frame, centred on the frame's origin in the x-y plane.
+// Taxel t sits at row r = t / cols, column c = t % cols (row-major, as tactile::TactileFrame), at
+//   x = (c - (cols - 1) / 2) * pitch,   y = (r - (rows - 1) / 2) * pitch
+// so columns run along pad x and rows along pad y (configs/sensors/paxini_gripper.yaml).
+struct VTLA_API TaxelGrid {
+  int rows = 0;
+  int cols = 0;
+  double pitch = 0.0;  // metres between taxel centres
+  double sigma = 0.0;  // Gaussian kernel width in metres; 0 means one pitch
+
+  static TaxelGrid from_pad(const tactile::PadGeometry& pad, double sigma_in_pitch = 1.0);
+  int taxels() const noexcept { return rows * cols; }
+  std::array<double, 2> position(int taxel) const;
+  void validate(const std::string& where) const;  // Error for an empty grid or non-positive pitch
+};
+
+// Adds one point force at (x, y) in the pad frame to `taxels` (size rows*cols), spread by a
+// Gaussian kernel exp(-d^2 / (2 sigma^2)) over taxel centres, weights normalised to sum to one,
+// so the taxels' total equals `force` exactly, wherever the point lies (a point far outside the
+// grid lands on its nearest edge taxels).
+VTLA_API void spread_force(const TaxelGrid& grid, double x, double y, const tactile::Force3& force,
+                           std::vector<tactile::Force3>& taxels);
+
+// One contact seen by a pad: where, in the pad frame, and the force the other body exerts on the
+// pad, in the pad frame, with fz = compression (positive pressing into the pad, i.e. minus the
+// force's component along the pad's outward +z).
+struct VTLA_API PadContact {
+  double x = 0.0, y = 0.0, z = 0.0;
+  tactile::Force3 force;
+  int other_geom = -1;
+};
+
+// A sensing pad: one geom, or every geom of one body, with a taxel grid in the pad's frame.
+// Sign convention (docs/sim.md): forces are those the touching object exerts on the pad, in the
+// pad frame (x, y tangential, z = outward normal of the sensing face); fx, fy therefore point
+// the way the object slides relative to the pad (friction drags the pad along), and fz > 0 is
+// compression.
+class VTLA_API TaxelPad {
+ public:
+  // The pad frame is the geom's frame; for a box it is moved to the centre of the box's +z face
+  // (the sensing surface), for other shapes it stays at the geom's centre.
+  static TaxelPad on_geom(const Scene& scene, const std::string& geom, const TaxelGrid& grid);
+  // The pad frame is the body's frame (URDF pad links: the centre of the contact surface, z out).
+  static TaxelPad on_body(const Scene& scene, const std::string& body, const TaxelGrid& grid);
+
+  const std::string& name() const noexcept { return name_; }
+  const TaxelGrid& grid() const noexcept { return grid_; }
+
+  // The pad frame in world coordinates after the last step/forward.
+  Vec3 origin(const Scene& scene) const;
+  Mat3 rotation(const Scene& scene) const;
+  // Every active contact involving one of the pad's geoms (contacts between two pad geoms are
+  // skipped: they are internal).
+  std::vector<PadContact> contacts(const Scene& scene) const;
+  // Per-taxel forces (N, row-major): the contacts spread over the grid.
+  std::vector<tactile::Force3> forces(const Scene& scene) const;
+  // The sum of the contact forces (equals the sum over forces(), up to rounding).
+  tactile::Force3 total(const Scene& scene) const;
+
+ private:
+  TaxelPad() = default;
+  std::string name_;
+  TaxelGrid grid_;
+  std::vector<int> geoms_;
+  int frame_geom_ = -1;  // frame from this geom (on_geom) ...
+  int frame_body_ = -1;  // ... or from this body (on_body)
+  double face_offset_ = 0.0;
+};
+
+// Every pad of a tactile layout, found in a scene by the pad's name (a body of that name first,
+// else a geom), with grids from the layout. forces() gives a frame in the layout's pad order;
+// measure() passes it through the sensor model (Paxini-style quantisation, noise).
+class VTLA_API TactileRig {
+ public:
+  TactileRig(const Scene& scene, const tactile::TactileLayout& layout, double sigma_in_pitch = 1.0);
+  const std::vector<TaxelPad>& pads() const noexcept { return pads_; }
+  tactile::TactileFrame forces(const Scene& scene) const;
+  tactile::TactileFrame measure(const Scene& scene, tactile::SensorModel& sensor) const;
+
+ private:
+  std::vector<TaxelPad> pads_;
+};
+
+// An EGL (or OpenGL context) failure. `unavailable()` is true when no EGL display or context can
+// be had at all on this machine (no driver, no surfaceless platform, no device): the case a test
+// may skip. code() is the EGL error code (e.g. 0x3001 EGL_NOT_INITIALIZED), 0 when none applies.
+class VTLA_API EglError : public Error {
+ public:
+  EglError(const std::string& message, int code, bool unavailable);
+  ~EglError() override;
+  int code() const noexcept { return code_; }
+  bool unavailable() const noexcept { return unavailable_; }
+
+ private:
+  int code_;
+  bool unavailable_;
+};
+
+// One camera's picture: RGB rows top first, and per-pixel depth in metres along the camera axis
+// (the far clipping distance where nothing was drawn).
+struct VTLA_API CameraImage {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgb;  // width * height * 3
+  std::vector<float> depth;  // width * height
+  float depth_at(int row, int col) const { return depth[static_cast<size_t>(row) * width + col]; }
+};
+
+// Headless offscreen rendering: an EGL context on Mesa's surfaceless platform (EGL_PLATFORM is
+// set to "surfaceless" unless already set), no window surface, MuJoCo's offscreen framebuffer.
+// One renderer serves one scene at one size; it makes its context current on the calling thread
+// for each render.
+class VTLA_API Renderer {
+ public:
+  Renderer(Scene& scene, int width, int height);  // EglError on any EGL failure
+  Renderer(Renderer&&) noexcept;
+  Renderer& operator=(Renderer&&) noexcept;
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+  ~Renderer();
+
+  int width() const noexcept;
+  int height() const noexcept;
+  CameraImage render(Scene& scene, const std::string& camera);
+  CameraImage render(Scene& scene, int camera);
+  std::string gl_renderer() const;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vtla::sim

@@ -1,0 +1,33 @@
+#pragma once
+// Scene::Impl, shared by the sim sources (not installed): the model and data MuJoCo compiled, and
+// the warnings the process-wide handler recorded while this scene ran.
+#include <mujoco/mujoco.h>
+
+#include <string>
+#include <vector>
+
+#include "vtla/sim.hpp"
+
+namespace vtla::sim {
+
+struct Scene::Impl {
+  std::string source;
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  std::vector<std::string> handler_warnings;  // from mju_user_warning, since the last reset
+
+  ~Impl() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+};
+
+namespace detail {
+// A name from MuJoCo's name table ("" when unnamed).
+std::string object_name(const mjModel* m, mjtObj type, int id);
+// Error "unknown <what> 'name' in <source> (has: a, b, c)".
+[[noreturn]] void unknown_name(const mjModel* m, mjtObj type, int count, const std::string& what,
+                               const std::string& name, const std::string& source);
+}  // namespace detail
+
+}  // namespace vtla::sim
