@@ -14,7 +14,7 @@ void add_config_command(CLI::App& app) {
   auto sets = std::make_shared<std::vector<std::string>>();
   resolve->add_option("file", *file, "Config file")->required();
   resolve->add_option("--set", *sets, "Override a.b.c=value (YAML value), repeatable");
-  resolve->callback([file, sets] { std::cout << to_yaml(load_config_with_overrides(*file, *sets)); });
+  resolve->callback([file, sets] { std::cout << to_yaml(load_config(*file, *sets)); });
 }
 
 }  // namespace vtla::cli

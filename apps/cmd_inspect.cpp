@@ -17,7 +17,7 @@ void add_inspect_command(CLI::App& app) {
   cmd->add_option("--set", *sets, "Override a.b.c=value, repeatable");
   cmd->add_flag("--json", *json, "Print JSON {total_params, trainable_params, modules[]}");
   cmd->callback([file, sets, json] {
-    ConfigNode cfg = load_config_with_overrides(*file, *sets);
+    ConfigNode cfg = load_config(*file, *sets);
     ComposeOptions options;
     options.meta = true;
     Composition c = Composition::compose(cfg, default_registry(), options);

@@ -8,7 +8,6 @@
 
 namespace vtla {
 class PluginRegistry;
-class ConfigNode;
 }  // namespace vtla
 
 namespace vtla::cli {
@@ -23,8 +22,6 @@ void add_tactile_command(CLI::App& app);
 // Shared helpers (common.cpp).
 // A registry with every plugin found on the default search path.
 PluginRegistry& default_registry();
-// Loads a config with `base:` chains and `--set` overrides.
-ConfigNode load_config_with_overrides(const std::string& path, const std::vector<std::string>& sets);
 // Parses "a,b,c" into numbers; `what` names the option in the error.
 std::vector<double> parse_number_list(const std::string& text, const std::string& what);
 

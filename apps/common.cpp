@@ -3,7 +3,6 @@
 #include <cstdlib>
 
 #include "commands.hpp"
-#include "vtla/core/config.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/registry.hpp"
 
@@ -16,10 +15,6 @@ PluginRegistry& default_registry() {
     return r;
   }();
   return *registry;
-}
-
-ConfigNode load_config_with_overrides(const std::string& path, const std::vector<std::string>& sets) {
-  return load_config(path, sets);
 }
 
 std::vector<double> parse_number_list(const std::string& text, const std::string& what) {

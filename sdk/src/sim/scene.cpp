@@ -18,8 +18,10 @@ std::string object_name(const mjModel* m, mjtObj type, int id) {
   return n ? std::string(n) : std::string();
 }
 
-void unknown_name(const mjModel* m, mjtObj type, int count, const std::string& what,
-                  const std::string& name, const std::string& source) {
+int id_of(const mjModel* m, mjtObj type, int count, const std::string& what, const std::string& name,
+          const std::string& source) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id >= 0) return id;
   std::string list;
   int listed = 0;
   for (int i = 0; i < count; ++i) {
@@ -169,34 +171,22 @@ double Scene::time() const { return impl_->d->time; }
 double Scene::timestep() const { return impl_->m->opt.timestep; }
 
 int Scene::body(const std::string& name) const {
-  int id = mj_name2id(impl_->m, mjOBJ_BODY, name.c_str());
-  if (id < 0) detail::unknown_name(impl_->m, mjOBJ_BODY, impl_->m->nbody, "body", name, impl_->source);
-  return id;
+  return detail::id_of(impl_->m, mjOBJ_BODY, impl_->m->nbody, "body", name, impl_->source);
 }
 int Scene::geom(const std::string& name) const {
-  int id = mj_name2id(impl_->m, mjOBJ_GEOM, name.c_str());
-  if (id < 0) detail::unknown_name(impl_->m, mjOBJ_GEOM, impl_->m->ngeom, "geom", name, impl_->source);
-  return id;
+  return detail::id_of(impl_->m, mjOBJ_GEOM, impl_->m->ngeom, "geom", name, impl_->source);
 }
 int Scene::site(const std::string& name) const {
-  int id = mj_name2id(impl_->m, mjOBJ_SITE, name.c_str());
-  if (id < 0) detail::unknown_name(impl_->m, mjOBJ_SITE, impl_->m->nsite, "site", name, impl_->source);
-  return id;
+  return detail::id_of(impl_->m, mjOBJ_SITE, impl_->m->nsite, "site", name, impl_->source);
 }
 int Scene::camera(const std::string& name) const {
-  int id = mj_name2id(impl_->m, mjOBJ_CAMERA, name.c_str());
-  if (id < 0) detail::unknown_name(impl_->m, mjOBJ_CAMERA, impl_->m->ncam, "camera", name, impl_->source);
-  return id;
+  return detail::id_of(impl_->m, mjOBJ_CAMERA, impl_->m->ncam, "camera", name, impl_->source);
 }
 int Scene::joint(const std::string& name) const {
-  int id = mj_name2id(impl_->m, mjOBJ_JOINT, name.c_str());
-  if (id < 0) detail::unknown_name(impl_->m, mjOBJ_JOINT, impl_->m->njnt, "joint", name, impl_->source);
-  return id;
+  return detail::id_of(impl_->m, mjOBJ_JOINT, impl_->m->njnt, "joint", name, impl_->source);
 }
 int Scene::actuator(const std::string& name) const {
-  int id = mj_name2id(impl_->m, mjOBJ_ACTUATOR, name.c_str());
-  if (id < 0) detail::unknown_name(impl_->m, mjOBJ_ACTUATOR, impl_->m->nu, "actuator", name, impl_->source);
-  return id;
+  return detail::id_of(impl_->m, mjOBJ_ACTUATOR, impl_->m->nu, "actuator", name, impl_->source);
 }
 
 static void check_id(int id, int count, const char* what, const std::string& source) {

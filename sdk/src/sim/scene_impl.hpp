@@ -25,9 +25,9 @@ struct Scene::Impl {
 namespace detail {
 // A name from MuJoCo's name table ("" when unnamed).
 std::string object_name(const mjModel* m, mjtObj type, int id);
-// Error "unknown <what> 'name' in <source> (has: a, b, c)".
-[[noreturn]] void unknown_name(const mjModel* m, mjtObj type, int count, const std::string& what,
-                               const std::string& name, const std::string& source);
+// The id of a named object, or Error "<source>: unknown <what> 'name' (has: a, b, c)".
+int id_of(const mjModel* m, mjtObj type, int count, const std::string& what, const std::string& name,
+          const std::string& source);
 }  // namespace detail
 
 }  // namespace vtla::sim
