@@ -21,7 +21,7 @@ function(vtla_add_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=" TIMEOUT 600)
 endfunction()
 
-set(VTLA_TEST_AREAS core config safetensors kinematics effectors tactile data)
+set(VTLA_TEST_AREAS core config safetensors kinematics effectors tactile data nn)
 if(VTLA_WITH_SIM)
   list(APPEND VTLA_TEST_AREAS sim)
 endif()
