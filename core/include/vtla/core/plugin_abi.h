@@ -19,7 +19,7 @@
 
 #include <stdint.h>
 
-#define VTLA_PLUGIN_ABI_VERSION 1u
+#define VTLA_PLUGIN_ABI_VERSION 2u
 #define VTLA_PLUGIN_API_VERSION 1u
 #define VTLA_PLUGIN_ENTRY_SYMBOL "vtla_plugin_init"
 

@@ -1,6 +1,7 @@
 #pragma once
 // The data that flows between plugins (DESIGN §4). Tensors are torch::Tensor so gradients flow
 // across plugin boundaries during end-to-end training; geometry (end-effector commands) is Eigen.
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -54,7 +55,13 @@ struct VTLA_CORE_API Context {
   torch::Tensor prefix_valid;  // [B,N] bool
   torch::Tensor prefix_ar;     // [N]
   torch::Tensor global;        // [B,C] pooled conditioning (DP)
+  // Conventions heads honour: "noise" [B,H,A] replaces the sampled noise in sample()/loss(), "time"
+  // [B] replaces the sampled flow/diffusion time in loss() (parity tests, reproducible benchmarks).
   std::map<std::string, torch::Tensor> extra;
+  // Set by the Policy for the "no KV cache" path (benchmarks, the cache-equivalence test): heads
+  // that sample iteratively call it before every step and use the fresh Context instead of
+  // reusing this one. Unset in normal use.
+  std::function<Context()> recompute;
 };
 
 // A chunk of actions: normalised actions [B,H,A] and their decoding into robot commands
