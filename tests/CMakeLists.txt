@@ -21,14 +21,25 @@ function(vtla_add_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=" TIMEOUT 600)
 endfunction()
 
-set(VTLA_TEST_AREAS core config safetensors kinematics effectors tactile data nn)
-if(VTLA_WITH_SIM)
-  list(APPEND VTLA_TEST_AREAS sim)
+# Every folder of unit/ is one area (unit/sim only with VTLA_WITH_SIM); parity/ holds the
+# comparisons against PyTorch twins, one folder per plugin family.
+file(GLOB VTLA_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/unit
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+list(SORT VTLA_TEST_AREAS)
+if(NOT VTLA_WITH_SIM)
+  list(REMOVE_ITEM VTLA_TEST_AREAS sim)
 endif()
 foreach(area ${VTLA_TEST_AREAS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/CMakeLists.txt)
     add_subdirectory(unit/${area})
   endif()
+endforeach()
+file(GLOB VTLA_PARITY_DIRS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/parity
+  ${CMAKE_CURRENT_SOURCE_DIR}/parity/*/CMakeLists.txt)
+list(SORT VTLA_PARITY_DIRS)
+foreach(file ${VTLA_PARITY_DIRS})
+  get_filename_component(dir ${file} DIRECTORY)
+  add_subdirectory(parity/${dir})
 endforeach()
 foreach(dir plugins integration)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
