@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "vtla/composition.hpp"
 #include "vtla/core/config.hpp"
+#include "vtla/policy.hpp"
 
 namespace vtla::cli {
 
@@ -13,11 +14,13 @@ void add_inspect_command(CLI::App& app) {
   auto file = std::make_shared<std::string>();
   auto sets = std::make_shared<std::vector<std::string>>();
   auto json = std::make_shared<bool>(false);
+  auto scale = std::make_shared<std::string>();
   cmd->add_option("config", *file, "Variant config, e.g. configs/variants/omnivtla.yaml")->required();
   cmd->add_option("--set", *sets, "Override a.b.c=value, repeatable");
   cmd->add_flag("--json", *json, "Print JSON {total_params, trainable_params, modules[]}");
-  cmd->callback([file, sets, json] {
-    ConfigNode cfg = load_config(*file, *sets);
+  cmd->add_option("--scale", *scale, "tiny | paper (swaps the variant's scale file)");
+  cmd->callback([file, sets, json, scale] {
+    ConfigNode cfg = load_variant(*file, *scale, *sets);
     ComposeOptions options;
     options.meta = true;
     Composition c = Composition::compose(cfg, default_registry(), options);

@@ -18,6 +18,8 @@ void add_inspect_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
 void add_tactile_command(CLI::App& app);
+void add_act_command(CLI::App& app);
+void add_encode_command(CLI::App& app);
 
 // Shared helpers (common.cpp).
 // A registry with every plugin found on the default search path.

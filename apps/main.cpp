@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   vtla::cli::add_weights_command(app);
   vtla::cli::add_robot_command(app);
   vtla::cli::add_tactile_command(app);
+  vtla::cli::add_act_command(app);
+  vtla::cli::add_encode_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -96,6 +96,8 @@ void apply_override(ConfigNode& root, const std::string& assignment) {
 namespace {
 
 struct Chain {
+  std::string scale;                  // requested scale ("" = as written)
+  bool scale_found = false;
   std::vector<std::string> shown;     // paths as opened, for the message
   std::vector<fs::path> canonical;    // for the comparison
   std::string render(const std::string& closing) const {
@@ -122,8 +124,21 @@ ConfigNode load_with_bases(const std::string& path, Chain& chain) {
   ConfigNode merged = ConfigNode::map(node.loc());
   for (const ConfigNode& entry : entries) {
     const std::string& rel = entry.as_string();
-    const fs::path tried = (fs::path(rel).is_absolute() ? fs::path(rel) : dir / rel).lexically_normal();
+    fs::path tried = (fs::path(rel).is_absolute() ? fs::path(rel) : dir / rel).lexically_normal();
     std::error_code ec;
+    // --scale: a base `.../scales/<name>.yaml` becomes `.../scales/<scale>.yaml`.
+    if (!chain.scale.empty() && tried.parent_path().filename() == "scales") {
+      chain.scale_found = true;
+      const fs::path swapped = tried.parent_path() / (chain.scale + ".yaml");
+      if (!fs::is_regular_file(swapped, ec)) {
+        std::string known;
+        for (const auto& e : fs::directory_iterator(tried.parent_path(), ec))
+          if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+        throw Error(entry.loc().str() + ": scale '" + chain.scale + "' not found (tried " + swapped.string() +
+                    "; scales there: " + known + ")");
+      }
+      tried = swapped;
+    }
     if (!fs::is_regular_file(tried, ec))
       throw Error(entry.loc().str() + ": base file '" + rel + "' not found (tried " + tried.string() + ")");
     const fs::path canonical = fs::weakly_canonical(tried);
@@ -144,9 +159,12 @@ ConfigNode load_with_bases(const std::string& path, Chain& chain) {
 
 }  // namespace
 
-ConfigNode load_config(const std::string& path, const std::vector<std::string>& overrides) {
+ConfigNode load_config(const std::string& path, const std::vector<std::string>& overrides, const std::string& scale) {
   Chain chain;
+  chain.scale = scale;
   ConfigNode root = load_with_bases(path, chain);
+  if (!scale.empty() && !chain.scale_found)
+    throw Error(path + ": --scale " + scale + " given, but the config does not sit on a scale file (no base: .../scales/<name>.yaml)");
   for (const auto& o : overrides) apply_override(root, o);
   return root;
 }

@@ -34,6 +34,17 @@ struct VTLA_API ComposeOptions {
   bool random_init = true;   // fresh weights (otherwise the blocks' `init:` sources are loaded)
 };
 
+// Weight sources owned by the composer, not by plugins: `init:` (scratch | pretrained-siglip |
+// pretrained-clip | tac-vit | sa-vit | a safetensors path) and `weight_map:` (a YAML rule file)
+// on any block, nested ones included. compose() strips them before the plugins' schema checks;
+// InitSource records where each one sits so the Policy can load it.
+struct VTLA_API InitSource {
+  std::string block;      // "policy.encoders.2" (the top-level block)
+  std::string prefix;     // state-dict prefix inside that block: "" or "encoders.1." (nested)
+  ConfigNode init;        // the `init:` value (with its file:line)
+  ConfigNode weight_map;  // null when absent
+};
+
 // One composed module, as inspection shows it.
 struct VTLA_API ModuleInfo {
   std::string name;     // config path, e.g. "policy.encoders.0" or "policy.end_effector"
@@ -58,6 +69,8 @@ class VTLA_API Composition {
   const std::shared_ptr<ActionHead>& action_head() const { return action_head_; }
   const std::shared_ptr<EndEffector>& end_effector() const { return end_effector_; }
   const std::vector<ModuleInfo>& modules() const { return modules_; }
+  const std::vector<InitSource>& init_sources() const { return init_sources_; }
+  const ConfigNode& checked_config() const { return checked_; }  // presets expanded, defaults filled
   int64_t total_params() const;
   int64_t trainable_params() const;
 
@@ -69,7 +82,16 @@ class VTLA_API Composition {
   std::shared_ptr<ActionHead> action_head_;
   std::shared_ptr<EndEffector> end_effector_;
   std::vector<ModuleInfo> modules_;
+  std::vector<InitSource> init_sources_;
+  ConfigNode checked_;
 };
+
+// Presets: a top-level `presets:` map of named blocks (scale files define them); any map under
+// `policy` with `preset: <name>` is the named block deep-merged under its own keys (presets may
+// use presets). Returns the config without `presets`. Unknown names are Errors at the key's
+// file:line listing the known ones.
+VTLA_API ConfigNode expand_presets(const ConfigNode& config);
+
 
 // Checks the top-level keys and the runtime block of a resolved config (defaults filled).
 VTLA_API ConfigNode check_composition_config(const ConfigNode& config, const PluginRegistry& registry);

@@ -13,6 +13,7 @@
 #include "vtla/core/rotation6d.hpp"
 #include "vtla/core/version.hpp"
 #include "vtla/composition.hpp"
+#include "vtla/policy.hpp"
 // Data formats (docs/data.md): episode HDF5, the training dataset, normalisation stats, ObjTac.
 #include "vtla/episode_dataset.hpp"
 #include "vtla/episodes.hpp"

@@ -40,6 +40,7 @@ constexpr VtlaParamSpec kPolicy[] = {
     Param("fusion", "component").doc("token fusion (prefix transformer or concat)"),
     Param("action_head", "component").doc("flow matching, diffusion or regression head"),
     Param("end_effector", "component").required().doc("action space and robot kinematics"),
+    Param("observation", "map").def("{}").doc("what the Policy reads: cameras, image_size, tactile groups, prompt (docs/configs.md)"),
 };
 
 template <size_t N>
@@ -69,6 +70,37 @@ ModuleInfo info_of(const std::string& name, const char* kind, const ConfigNode& 
     m.trainable = object.parameter_count(true);
   }
   return m;
+}
+
+// Removes the composer's keys (init, weight_map) from a block and its nested blocks, recording
+// where each sat: nested blocks are the values (or list elements) of a block's keys that are maps
+// with `type:`, and their state-dict prefix is "<key>." or "<key>.<i>.".
+void strip_init(ConfigNode& block, const std::string& top, const std::string& prefix, std::vector<InitSource>& out) {
+  if (!block.is_map()) return;
+  InitSource src{top, prefix, ConfigNode(), ConfigNode()};
+  if (const ConfigNode* i = block.find("init")) src.init = *i;
+  if (const ConfigNode* w = block.find("weight_map")) src.weight_map = *w;
+  if (!src.init.is_null() || !src.weight_map.is_null()) {
+    if (src.init.is_null())
+      throw Error(src.weight_map.loc().str() + ": weight_map given without init: (the file it maps)");
+    out.push_back(src);
+  }
+  block.erase("init");
+  block.erase("weight_map");
+  for (const auto& key : block.keys()) {
+    ConfigNode& v = block.at(key);
+    if (v.is_map() && v.has("type")) strip_init(v, top, prefix + key + ".", out);
+    if (v.is_sequence())
+      for (size_t j = 0; j < v.size(); ++j)
+        if (v[j].is_map() && v[j].has("type")) strip_init(v[j], top, prefix + key + "." + std::to_string(j) + ".", out);
+  }
+}
+
+uint64_t block_seed(uint64_t seed, uint64_t index) {  // splitmix64: blocks never share a stream
+  uint64_t z = seed + 0x9E3779B97F4A7C15ull * (index + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
 }
 
 }  // namespace
@@ -114,8 +146,16 @@ BuildOptions build_options(const RuntimeOptions& runtime, const ComposeOptions& 
 }
 
 Composition Composition::compose(const ConfigNode& config, PluginRegistry& registry, const ComposeOptions& options) {
-  ConfigNode checked = check_composition_config(config, registry);
+  ConfigNode expanded = expand_presets(config);
   Composition c;
+  if (ConfigNode* policy = expanded.find("policy")) {
+    if (ConfigNode* encs = policy->find("encoders"); encs && encs->is_sequence())
+      for (size_t i = 0; i < encs->size(); ++i) strip_init((*encs)[i], "policy.encoders." + std::to_string(i), "", c.init_sources_);
+    for (const char* k : {"fusion", "action_head", "end_effector"})
+      if (ConfigNode* b = policy->find(k)) strip_init(*b, std::string("policy.") + k, "", c.init_sources_);
+  }
+  ConfigNode checked = check_composition_config(expanded, registry);
+  c.checked_ = checked;
   c.name_ = checked.at("name").as_string();
   c.scale_ = checked.at("scale").as_string();
   c.runtime_ = runtime_options(checked);
@@ -126,7 +166,9 @@ Composition Composition::compose(const ConfigNode& config, PluginRegistry& regis
 
   const ConfigNode& encoders = policy.at("encoders");
   for (size_t i = 0; i < encoders.size(); ++i) {
-    auto enc = registry.create_encoder(encoders[i], build);
+    BuildOptions b = build;
+    b.seed = block_seed(build.seed, i);
+    auto enc = registry.create_encoder(encoders[i], b);
     ModuleInfo m = info_of("policy.encoders." + std::to_string(i), Encoder::kKind, encoders[i], registry, *enc);
     m.summary = "reads " + [&] {
       std::string keys;
@@ -137,13 +179,17 @@ Composition Composition::compose(const ConfigNode& config, PluginRegistry& regis
     c.encoders_.push_back(std::move(enc));
   }
   if (const ConfigNode* f = policy.find("fusion")) {
-    c.fusion_ = registry.create_fusion(*f, build);
+    BuildOptions b = build;
+    b.seed = block_seed(build.seed, 1000);
+    c.fusion_ = registry.create_fusion(*f, b);
     ModuleInfo m = info_of("policy.fusion", Fusion::kKind, *f, registry, *c.fusion_);
     m.summary = "width " + std::to_string(c.fusion_->width());
     c.modules_.push_back(m);
   }
   if (const ConfigNode* h = policy.find("action_head")) {
-    c.action_head_ = registry.create_action_head(*h, build);
+    BuildOptions b = build;
+    b.seed = block_seed(build.seed, 1001);
+    c.action_head_ = registry.create_action_head(*h, b);
     ModuleInfo m = info_of("policy.action_head", ActionHead::kKind, *h, registry, *c.action_head_);
     m.summary = "horizon " + std::to_string(c.action_head_->horizon()) + ", action dim " +
                 std::to_string(c.action_head_->action_dim());

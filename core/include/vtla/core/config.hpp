@@ -120,7 +120,11 @@ VTLA_CORE_API void apply_override(ConfigNode& root, const std::string& assignmen
 // Loads a file, resolving `base:` chains (relative to each file; cycle and missing-file errors
 // name the chain), removes the `base` key, then applies the overrides in order. Each value keeps
 // the file it came from in loc(), which is what resolve_config_path() resolves against.
-VTLA_CORE_API ConfigNode load_config(const std::string& path, const std::vector<std::string>& overrides = {});
+// `scale` (e.g. "paper"): every base entry `.../scales/<name>.yaml` in the chain is replaced by
+// `.../scales/<scale>.yaml`, so one variant file serves every scale (`--scale`); an Error when the
+// chain has no scale file or the scale does not exist (listing those that do).
+VTLA_CORE_API ConfigNode load_config(const std::string& path, const std::vector<std::string>& overrides = {},
+                                     const std::string& scale = "");
 
 // Emits the tree as YAML (block style, insertion order) — what `vtla config resolve` prints.
 VTLA_CORE_API std::string to_yaml(const ConfigNode& node);

@@ -1,0 +1,155 @@
+// vtla act CONFIG --obs FILE --out FILE: one observation in, one action chunk out.
+//   vtla act configs/variants/omnivtla.yaml --random-init --example-obs obs.safetensors
+//   vtla act configs/variants/omnivtla.yaml --random-init --obs obs.safetensors --prompt "..." --out chunk.safetensors
+#include <filesystem>
+#include <iostream>
+
+#include <torch/torch.h>
+
+#include "commands.hpp"
+#include "vtla/core/end_effector.hpp"
+#include "vtla/core/error.hpp"
+#include "vtla/core/tensor_io.hpp"
+#include "vtla/policy.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vtla::cli {
+
+namespace {
+
+// The obs file: tensors named by observation key, plus optional robot/arm_q, robot/effector_q.
+Observation read_observation(const std::string& path, const Policy& policy, const std::string& prompt,
+                             std::vector<RobotState>& robot) {
+  TensorMap t = load_tensors(path);
+  Observation obs;
+  for (auto& [k, v] : t) {
+    if (k.rfind("images/", 0) == 0) obs.images[k] = v;
+    else if (k.rfind("tactile/", 0) == 0) obs.tactile[k] = v;
+    else if (k == "state") obs.state = v;
+  }
+  for (const auto& key : policy.observation_keys())
+    if (!t.count(key.key)) {
+      std::string have;
+      for (const auto& [k, v] : t) have += (have.empty() ? "" : ", ") + k;
+      throw Error(path, "missing observation '" + key.key + "' " + shape_string(key.shape) + " " + key.dtype +
+                            " (the file has: " + (have.empty() ? "nothing" : have) + "; `vtla act CONFIG --example-obs FILE` writes a valid one)");
+    }
+  const int64_t B = obs.batch_size();
+  obs.prompt.assign(static_cast<size_t>(B), prompt);
+  if (t.count("robot/arm_q")) {
+    torch::Tensor q = t.at("robot/arm_q").to(torch::kFloat64).contiguous();
+    torch::Tensor e = t.count("robot/effector_q") ? t.at("robot/effector_q").to(torch::kFloat64).contiguous() : torch::Tensor();
+    if (q.dim() != 2 || q.size(0) != B) throw Error(path, "robot/arm_q must be [B,dof], got " + shape_string(shape_of(q)));
+    for (int64_t b = 0; b < B; ++b) {
+      RobotState rs;
+      rs.arm_q = Eigen::Map<const Eigen::VectorXd>(q[b].data_ptr<double>(), q.size(1));
+      if (e.defined()) rs.effector_q = Eigen::Map<const Eigen::VectorXd>(e[b].data_ptr<double>(), e.size(1));
+      robot.push_back(rs);
+    }
+  }
+  return obs;
+}
+
+void write_example(const std::string& path, const Policy& policy, uint64_t seed) {
+  std::vector<RobotState> robot;
+  Observation obs = policy.example_observation(1, seed, &robot);
+  TensorMap out;
+  for (auto& [k, v] : obs.images) out[k] = v;
+  for (auto& [k, v] : obs.tactile) out[k] = v;
+  if (obs.state.defined()) out["state"] = obs.state;
+  out["robot/arm_q"] = torch::from_blob(robot[0].arm_q.data(), {1, robot[0].arm_q.size()}, torch::kFloat64).clone();
+  if (robot[0].effector_q.size())
+    out["robot/effector_q"] = torch::from_blob(robot[0].effector_q.data(), {1, robot[0].effector_q.size()}, torch::kFloat64).clone();
+  save_tensors(path, out, {{"format", "vtla-observation"}, {"prompt", obs.prompt[0]}});
+  std::cout << "wrote " << path << ":\n";
+  for (const auto& k : policy.observation_keys())
+    std::cout << "  " << k.key << "  " << k.dtype << " " << shape_string(k.shape) << " (batch first)  " << k.doc << "\n";
+  std::cout << "  robot/arm_q, robot/effector_q  float64 [B,n]  the robot state the chunk's relative actions start from\n";
+}
+
+void write_chunk(const std::string& path, const ActionChunk& chunk) {
+  const int64_t B = chunk.batch(), H = chunk.horizon();
+  torch::Tensor pose = torch::zeros({B, H, 4, 4}, torch::kFloat64);
+  torch::Tensor width = torch::zeros({B, H}, torch::kFloat64);
+  torch::Tensor clamped = torch::zeros({B, H}, torch::kBool);
+  int64_t nq = chunk.commands[0][0].effector_q.size(), na = chunk.commands[0][0].arm_q.size();
+  torch::Tensor eq = torch::zeros({B, H, nq}, torch::kFloat64), aq = torch::zeros({B, H, na}, torch::kFloat64);
+  for (int64_t b = 0; b < B; ++b)
+    for (int64_t h = 0; h < H; ++h) {
+      const EffectorCommand& c = chunk.commands[b][h];
+      for (int r = 0; r < 4; ++r)
+        for (int k = 0; k < 4; ++k) pose[b][h][r][k] = c.tool_pose.matrix()(r, k);
+      width[b][h] = c.gripper_width;
+      clamped[b][h] = c.clamped;
+      for (int64_t j = 0; j < nq; ++j) eq[b][h][j] = c.effector_q[j];
+      for (int64_t j = 0; j < na && j < c.arm_q.size(); ++j) aq[b][h][j] = c.arm_q[j];
+    }
+  TensorMap out{{"actions", chunk.actions.contiguous()}, {"commands/tool_pose", pose},
+                {"commands/gripper_width", width}, {"commands/clamped", clamped}};
+  if (nq) out["commands/effector_q"] = eq;
+  if (na) out["commands/arm_q"] = aq;
+  save_tensors(path, out, {{"format", "vtla-action-chunk"}});
+}
+
+}  // namespace
+
+void add_act_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("act", "Run a policy on one observation and write the action chunk");
+  struct Args {
+    std::string config, weights, obs, out, example, scale, prompt;
+    std::vector<std::string> sets;
+    uint64_t seed = 0;
+    int steps = 0;
+    bool random_init = false, no_cache = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("config", a->config, "Variant config (or a checkpoint directory written by Policy::save)")->required();
+  cmd->add_option("--weights", a->weights, "Checkpoint directory whose weights.safetensors (and norm stats) to load");
+  cmd->add_option("--obs", a->obs, "Observation safetensors: tensors named by key (images/base, tactile/gripper, state)");
+  cmd->add_option("--prompt", a->prompt, "Language instruction (default: the config's observation.prompt)");
+  cmd->add_option("--out", a->out, "Output safetensors: actions [1,H,A] (normalised) and commands/*");
+  cmd->add_option("--example-obs", a->example, "Write a valid example observation for this config and exit");
+  cmd->add_option("--seed", a->seed, "Seeds the noise and, with --random-init, the weights");
+  cmd->add_option("--steps", a->steps, "Flow/diffusion steps (default: the head's)");
+  cmd->add_option("--scale", a->scale, "tiny | paper (swaps the variant's scale file)");
+  cmd->add_option("--set", a->sets, "Override a.b.c=value, repeatable");
+  cmd->add_flag("--random-init", a->random_init, "Compose with fresh weights instead of the init: sources");
+  cmd->add_flag("--no-cache", a->no_cache, "Recompute the prefix at every flow step (for comparison)");
+  cmd->callback([a] {
+    Policy policy = [&] {
+      if (fs::is_directory(a->config)) return Policy::load(a->config, default_registry());
+      PolicyOptions o;
+      o.scale = a->scale;
+      o.overrides = a->sets;
+      if (a->random_init) o.overrides.push_back("runtime.seed=" + std::to_string(a->seed));
+      o.random_init = a->random_init || !a->weights.empty();
+      return Policy::from_config(a->config, default_registry(), o);
+    }();
+    if (!a->weights.empty()) {
+      Policy ckpt = Policy::load(a->weights, default_registry());
+      policy.load_state_dict(ckpt.state_dict(), true);
+      if (ckpt.norm_stats()) policy.set_norm_stats(*ckpt.norm_stats());
+    }
+    if (!a->example.empty()) {
+      write_example(a->example, policy, a->seed);
+      return;
+    }
+    if (a->obs.empty() || a->out.empty()) throw Error("act", "--obs FILE and --out FILE are required (or --example-obs FILE)");
+    std::vector<RobotState> robot;
+    std::string prompt = a->prompt;
+    if (prompt.empty()) prompt = policy.config().at("policy").at("observation").at("prompt").as_string();
+    Observation obs = read_observation(a->obs, policy, prompt, robot);
+    policy.train(false);
+    ActOptions options;
+    options.seed = a->seed;
+    options.steps = a->steps;
+    options.use_cache = !a->no_cache;
+    ActionChunk chunk = policy.act(obs, robot, options);
+    write_chunk(a->out, chunk);
+    std::cout << "wrote " << a->out << ": actions " << shape_string(shape_of(chunk.actions)) << ", "
+              << chunk.horizon() << " commands per batch element\n";
+  });
+}
+
+}  // namespace vtla::cli

@@ -1,0 +1,298 @@
+#include "vtla/policy.hpp"
+
+#include <cmath>
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <torch/torch.h>
+
+#include "policy_impl.hpp"
+#include "vtla/core/action_head.hpp"
+#include "vtla/core/encoder.hpp"
+#include "vtla/core/end_effector.hpp"
+#include "vtla/core/error.hpp"
+#include "vtla/core/fusion.hpp"
+#include "vtla/core/registry.hpp"
+#include "weight_sources.hpp"
+
+namespace vtla {
+
+namespace {
+
+constexpr double kStdEps = 1e-6;  // pi0's z-score: (x - mean) / (std + 1e-6)
+
+torch::Tensor vec(const std::vector<float>& v) { return torch::tensor(v, torch::kFloat32); }
+
+// Loads every recorded `init:` source into its module.
+void load_init_sources(Composition& c, const std::string& weights_dir) {
+  for (const InitSource& src : c.init_sources()) {
+    const std::string file = detail::init_file(src, weights_dir);
+    if (file.empty()) continue;  // scratch
+    TensorMap tensors = detail::load_init(src, file);
+    try {
+      if (src.block.rfind("policy.encoders.", 0) == 0) {
+        auto& enc = c.encoders().at(std::stoul(src.block.substr(std::string("policy.encoders.").size())));
+        LoadReport r = enc->load_weights(tensors, /*strict=*/src.prefix.empty());
+        for (const auto& m : r.missing)
+          if (!src.prefix.empty() && m.rfind(src.prefix, 0) == 0)
+            throw Error("missing tensor '" + m + "'");
+      } else if (src.block == "policy.fusion") {
+        c.fusion()->load_state_dict(tensors, src.prefix.empty());
+      } else if (src.block == "policy.action_head") {
+        c.action_head()->load_state_dict(tensors, src.prefix.empty());
+      } else {
+        throw Error("init: is not supported on " + src.block);
+      }
+    } catch (const Error& e) {
+      throw e.with_context(src.init.loc().str() + ": " + src.block + ": loading " + file);
+    }
+  }
+}
+
+}  // namespace
+
+ConfigNode load_variant(const std::string& path, const std::string& scale, const std::vector<std::string>& overrides) {
+  return expand_presets(load_config(path, overrides, scale));
+}
+
+Policy::Policy(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Policy::Policy(Policy&&) noexcept = default;
+Policy& Policy::operator=(Policy&&) noexcept = default;
+Policy::~Policy() = default;
+
+Policy Policy::from_config(const std::string& path, PluginRegistry& registry, const PolicyOptions& options) {
+  try {
+    return from_node(load_variant(path, options.scale, options.overrides), registry, options);
+  } catch (const Error& e) {
+    if (std::string(e.what()).find(path) != std::string::npos) throw;
+    throw e.with_context(path);
+  }
+}
+
+Policy Policy::from_node(const ConfigNode& config, PluginRegistry& registry, const PolicyOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  ComposeOptions co;
+  co.meta = options.meta;
+  co.random_init = true;  // scratch blocks start random; loaded sources overwrite theirs
+  impl->composition = Composition::compose(expand_presets(config), registry, co);
+  Composition& c = impl->composition;
+  if (!c.fusion() || !c.action_head())
+    throw Error("policy", "a Policy needs policy.fusion and policy.action_head (this config composes only " +
+                              std::to_string(c.modules().size()) + " module(s))");
+  apply_runtime(c.runtime());
+  impl->config = c.checked_config();
+  const ConfigNode& policy = impl->config.at("policy");
+  impl->spec = detail::ObservationSpec::from_config(policy.at("observation"));
+  const ConfigNode& head = policy.at("action_head");
+  impl->head_state_dim = head.get_int("state_dim", -1);
+  impl->meta = options.meta;
+  impl->assets = collect_assets(impl->config, registry);
+  const int64_t ee_state = c.end_effector()->state_dim();
+  const int64_t ee_action = c.end_effector()->action_space().dim;
+  if (c.action_head()->action_dim() < ee_action)
+    throw Error(head.loc().str() + ": action_head.action_dim " + std::to_string(c.action_head()->action_dim()) +
+                " is smaller than the end-effector's action dim " + std::to_string(ee_action));
+  if (impl->head_state_dim >= 0 && impl->head_state_dim != 0 && impl->head_state_dim < ee_state)
+    throw Error(head.loc().str() + ": action_head.state_dim " + std::to_string(impl->head_state_dim) +
+                " is smaller than the end-effector's state dim " + std::to_string(ee_state));
+  if (!options.meta && !options.random_init) load_init_sources(c, options.weights_dir);
+  return Policy(std::move(impl));
+}
+
+const Composition& Policy::composition() const { return impl_->composition; }
+const ConfigNode& Policy::config() const { return impl_->config; }
+int64_t Policy::action_dim() const { return impl_->composition.end_effector()->action_space().dim; }
+int64_t Policy::state_dim() const { return impl_->composition.end_effector()->state_dim(); }
+int64_t Policy::horizon() const { return impl_->composition.action_head()->horizon(); }
+const std::optional<NormStats>& Policy::norm_stats() const { return impl_->stats; }
+
+void Policy::set_norm_stats(const NormStats& stats) {
+  if (stats.state.dims() != static_cast<size_t>(state_dim()) || stats.actions.dims() != static_cast<size_t>(action_dim()))
+    throw Error("norm stats", "state/actions have " + std::to_string(stats.state.dims()) + "/" +
+                                  std::to_string(stats.actions.dims()) + " dims; the policy's end-effector has " +
+                                  std::to_string(state_dim()) + "/" + std::to_string(action_dim()));
+  impl_->stats = stats;
+}
+
+std::vector<ObservationKey> Policy::observation_keys() const { return impl_->spec.keys(state_dim()); }
+
+Observation Policy::example_observation(int64_t batch, uint64_t seed, std::vector<RobotState>* robot_states) const {
+  Observation o = impl_->spec.example(batch, seed);
+  const EndEffector& ee = *impl_->composition.end_effector();
+  std::mt19937_64 rng(seed ^ 0x5eedULL);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  torch::Tensor state = torch::empty({batch, state_dim()}, torch::kFloat32);
+  for (int64_t b = 0; b < batch; ++b) {
+    RobotState rs;
+    rs.arm_q = Eigen::VectorXd::Zero(ee.arm_chain().dof());
+    for (int i = 0; i < rs.arm_q.size(); ++i) rs.arm_q[i] = u(rng);
+    rs.effector_q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ee.effector_joint_names().size()));
+    Eigen::VectorXd s = ee.encode_state(rs);
+    for (int64_t i = 0; i < state_dim(); ++i) state[b][i] = static_cast<float>(s[i]);
+    if (robot_states) robot_states->push_back(rs);
+  }
+  o.state = state;
+  std::string prompt = impl_->spec.default_prompt().empty() ? "pick up the object" : impl_->spec.default_prompt();
+  o.prompt.assign(static_cast<size_t>(batch), prompt);
+  return o;
+}
+
+torch::Tensor Policy::Impl::normalised_state(const Observation& obs, int64_t ee_state) const {
+  if (ee_state == 0) return {};
+  if (!obs.state.defined()) throw Error("observation", "missing 'state' [B," + std::to_string(ee_state) + "]");
+  const torch::Tensor& s = obs.state;
+  if (s.dim() != 2 || s.size(1) != ee_state)
+    throw Error("state", "expected [B," + std::to_string(ee_state) + "], got " + shape_string(shape_of(s)));
+  torch::Tensor sf = s.to(torch::kFloat32);
+  torch::Tensor finite = torch::isfinite(sf);
+  if (!finite.all().item<bool>()) {
+    auto bad = torch::nonzero(finite.logical_not())[0];
+    throw Error("state", "value at [" + std::to_string(bad[0].item<int64_t>()) + "," +
+                             std::to_string(bad[1].item<int64_t>()) + "] is not finite (" +
+                             std::to_string(sf[bad[0]][bad[1]].item<double>()) + ")");
+  }
+  if (stats) sf = (sf - vec(stats->state.mean)) / (vec(stats->state.std) + kStdEps);
+  return sf;
+}
+
+torch::Tensor Policy::Impl::head_state(const torch::Tensor& state) const {
+  if (!state.defined() || head_state_dim <= state.size(1)) return state;
+  return torch::constant_pad_nd(state, {0, head_state_dim - state.size(1)}, 0.0);
+}
+
+Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool use_cache) {
+  if (meta) throw Error("policy", "built on the meta device for inspection; compose without meta to run it");
+  Observation obs = spec.prepare(raw);
+  const int64_t ee_state = composition.end_effector()->state_dim();
+  state = normalised_state(raw, ee_state);
+  obs.state = state;
+  std::vector<Tokens> groups;
+  for (const auto& enc : composition.encoders()) {
+    Tokens t = enc->encode(obs);
+    t.check();
+    groups.push_back(std::move(t));
+  }
+  Context ctx = composition.fusion()->fuse(groups);
+  if (!use_cache) {
+    // Every step runs the prefix pass again; the first step uses the pass just made, so a
+    // k-step sample costs k prefix passes, as a model without a cache would.
+    Fusion* fusion = composition.fusion().get();
+    auto first = std::make_shared<Context>(ctx);
+    ctx.recompute = [fusion, groups, first]() mutable {
+      if (first) {
+        Context c = *first;
+        first.reset();
+        return c;
+      }
+      return fusion->fuse(groups);
+    };
+  }
+  return ctx;
+}
+
+torch::Tensor Policy::predict(const Observation& obs, const ActOptions& options) {
+  torch::Tensor state;
+  Context ctx = impl_->context(obs, state, options.use_cache);
+  torch::Generator gen = at::detail::createCPUGenerator(options.seed);
+  torch::Tensor a = impl_->composition.action_head()->sample(ctx, impl_->head_state(state), gen, options.steps);
+  return a.narrow(2, 0, action_dim());
+}
+
+ActionChunk Policy::act(const Observation& obs, const std::vector<RobotState>& current, const ActOptions& options) {
+  torch::NoGradGuard no_grad;
+  ActionChunk chunk;
+  chunk.actions = predict(obs, options);
+  const int64_t B = chunk.actions.size(0), H = chunk.actions.size(1), A = chunk.actions.size(2);
+  if (!current.empty() && static_cast<int64_t>(current.size()) != B)
+    throw Error("act", std::to_string(current.size()) + " robot states for a batch of " + std::to_string(B));
+  torch::Tensor raw = chunk.actions.to(torch::kFloat64);
+  if (impl_->stats) raw = raw * (vec(impl_->stats->actions.std).to(torch::kFloat64) + kStdEps) +
+                          vec(impl_->stats->actions.mean).to(torch::kFloat64);
+  raw = raw.contiguous();
+  const EndEffector& ee = *impl_->composition.end_effector();
+  for (int64_t b = 0; b < B; ++b) {
+    Eigen::MatrixXd m(H, A);
+    const double* p = raw[b].data_ptr<double>();
+    for (int64_t h = 0; h < H; ++h)
+      for (int64_t j = 0; j < A; ++j) m(h, j) = p[h * A + j];
+    RobotState rs;
+    if (!current.empty()) {
+      rs = current[static_cast<size_t>(b)];
+    } else {
+      rs.arm_q = Eigen::VectorXd::Zero(ee.arm_chain().dof());
+      rs.effector_q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ee.effector_joint_names().size()));
+    }
+    chunk.commands.push_back(ee.decode(m, rs));
+  }
+  return chunk;
+}
+
+torch::Tensor Policy::loss(const Observation& obs, const torch::Tensor& actions, torch::Generator& rng) {
+  const int64_t A = action_dim(), H = horizon();
+  if (actions.dim() != 3 || actions.size(1) != H || actions.size(2) != A)
+    throw Error("actions", "expected [B," + std::to_string(H) + "," + std::to_string(A) + "], got " +
+                               shape_string(shape_of(actions)));
+  torch::Tensor state;
+  Context ctx = impl_->context(obs, state, /*use_cache=*/true);
+  torch::Tensor a = actions.to(torch::kFloat32);
+  if (impl_->stats) a = (a - vec(impl_->stats->actions.mean)) / (vec(impl_->stats->actions.std) + kStdEps);
+  const int64_t head_a = impl_->composition.action_head()->action_dim();
+  if (head_a > A) a = torch::constant_pad_nd(a, {0, head_a - A}, 0.0);
+  return impl_->composition.action_head()->loss(ctx, impl_->head_state(state), a, rng);
+}
+
+std::vector<std::pair<std::string, Module*>> Policy::Impl::modules() const {
+  std::vector<std::pair<std::string, Module*>> out;
+  for (size_t i = 0; i < composition.encoders().size(); ++i)
+    out.emplace_back("encoders." + std::to_string(i) + ".", composition.encoders()[i].get());
+  out.emplace_back("fusion.", composition.fusion().get());
+  out.emplace_back("action_head.", composition.action_head().get());
+  return out;
+}
+
+TensorMap Policy::state_dict() const {
+  TensorMap out;
+  for (const auto& [prefix, m] : impl_->modules())
+    for (auto& [k, v] : m->state_dict()) out[prefix + k] = v;
+  return out;
+}
+
+void Policy::load_state_dict(const TensorMap& tensors, bool strict) {
+  std::vector<std::string> unexpected;
+  std::vector<std::pair<std::string, TensorMap>> parts;
+  for (const auto& [prefix, m] : impl_->modules()) parts.emplace_back(prefix, TensorMap{});
+  for (const auto& [k, v] : tensors) {
+    bool placed = false;
+    for (auto& [prefix, part] : parts)
+      if (k.rfind(prefix, 0) == 0) {
+        part[k.substr(prefix.size())] = v;
+        placed = true;
+        break;
+      }
+    if (!placed) unexpected.push_back(k);
+  }
+  if (strict && !unexpected.empty())
+    throw Error("load_state_dict (strict)", "unexpected '" + unexpected.front() + "'" +
+                                                (unexpected.size() > 1 ? " and " + std::to_string(unexpected.size() - 1) + " more" : ""));
+  auto mods = impl_->modules();
+  for (size_t i = 0; i < mods.size(); ++i) {
+    try {
+      mods[i].second->load_state_dict(parts[i].second, strict);
+    } catch (const Error& e) {
+      throw e.with_context("module '" + mods[i].first.substr(0, mods[i].first.size() - 1) + "'");
+    }
+  }
+}
+
+std::vector<torch::Tensor> Policy::parameters(bool trainable_only) const {
+  std::vector<torch::Tensor> out;
+  for (const auto& [prefix, m] : impl_->modules())
+    for (const auto& p : m->parameters(true))
+      if (!trainable_only || p.requires_grad()) out.push_back(p);
+  return out;
+}
+
+void Policy::train(bool on) {
+  for (const auto& [prefix, m] : impl_->modules()) m->train(on);
+}
+
+}  // namespace vtla
