@@ -102,8 +102,19 @@ TEST(FlowMatching, SampleWithCacheEqualsRecomputeEveryStep) {
   torch::Tensor cached = s.head->sample(s.ctx, s.state, gen, 10);
   torch::Tensor recomputed = s.head->sample(no_cache, s.state, gen, 10);
   EXPECT_EQ(calls, 10);
+  std::printf("cache vs recompute: max abs diff %.3g\n", max_abs(cached, recomputed));
   EXPECT_LT(max_abs(cached, recomputed), 1e-5);
   EXPECT_GT(max_abs(cached, s.ctx.extra["noise"]), 1e-3);  // it moved away from the noise
+  // The recomputed Context is the one used: a recompute that sees other tokens changes the chunk.
+  vtla::Context other = s.ctx;
+  other.recompute = [&] {
+    auto changed = s.groups;
+    changed[1].x = changed[1].x + 1.0;
+    vtla::Context fresh = s.fusion->fuse(changed);
+    fresh.extra = s.ctx.extra;
+    return fresh;
+  };
+  EXPECT_GT(max_abs(cached, s.head->sample(other, s.state, gen, 10)), 1e-4);
   // The cache is neither extended nor modified by sampling.
   for (size_t l = 0; l < keys_before.size(); ++l) {
     EXPECT_EQ(s.ctx.keys[l].size(2), 9);

@@ -60,5 +60,6 @@ TEST(Pi0Training, AdamWOnAFixedBatchHalvesTheLoss) {
     opt.step();
   }
   last = step_loss().item<double>();
+  std::printf("AdamW 100 steps: loss %.5f -> %.5f\n", first, last);
   EXPECT_LT(last, 0.5 * first) << "first " << first << " last " << last;
 }
