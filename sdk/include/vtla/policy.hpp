@@ -79,6 +79,9 @@ class VTLA_API Policy {
   ActionChunk act(const Observation& obs, const std::vector<RobotState>& current = {}, const ActOptions& options = {});
   // The normalised chunk alone [B,H,A] (A = the end-effector's action dim).
   torch::Tensor predict(const Observation& obs, const ActOptions& options = {});
+  // The observation as the encoders see it: keys checked, raw tactile forces rendered into float
+  // tactile images [B,3,S,S] in [-1,1], the state z-scored (not padded).
+  Observation prepare(const Observation& obs) const;
   // Training loss on raw (unnormalised) actions [B,H,A].
   torch::Tensor loss(const Observation& obs, const torch::Tensor& actions, torch::Generator& rng);
 

@@ -189,6 +189,12 @@ Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool
   return ctx;
 }
 
+Observation Policy::prepare(const Observation& raw) const {
+  Observation obs = impl_->spec.prepare(raw);
+  obs.state = impl_->normalised_state(raw, state_dim());
+  return obs;
+}
+
 torch::Tensor Policy::predict(const Observation& obs, const ActOptions& options) {
   torch::Tensor state;
   Context ctx = impl_->context(obs, state, options.use_cache);
