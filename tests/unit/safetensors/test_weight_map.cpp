@@ -123,6 +123,9 @@ TEST(WeightMapExamples, HfClipVision) {
   EXPECT_EQ(m.apply(std::string("vision_model.encoder.layers.0.layer_norm1.weight")), "blocks.0.norm1.weight");
   EXPECT_EQ(m.apply(std::string("vision_model.embeddings.patch_embedding.weight")), "patch_embed.weight");
   EXPECT_EQ(m.apply(std::string("vision_model.pre_layrnorm.bias")), "pre_norm.bias");
+  EXPECT_EQ(m.apply(std::string("vision_model.embeddings.position_embedding.weight")), "pos_embed");
+  EXPECT_EQ(m.apply(std::string("vision_model.embeddings.class_embedding")), "cls_token");
+  EXPECT_EQ(m.apply(std::string("visual_projection.weight")), "proj.weight");
   EXPECT_EQ(m.apply(std::string("text_model.encoder.layers.0.mlp.fc1.weight")), std::nullopt);
   EXPECT_EQ(m.apply(std::string("vision_model.embeddings.position_ids")), std::nullopt);
   expect_error([&] { m.apply(std::string("unknown.weight")); }, {"require_all"});
