@@ -53,6 +53,8 @@ if(VTLA_WITH_SIM)
   # The simulator parts of libvtla (sdk/src/sim, docs/sim.md): MuJoCo 2.2 and headless EGL.
   find_package(mujoco REQUIRED)
   find_package(OpenGL REQUIRED COMPONENTS EGL)
+  # Mesh import for scene objects (sdk/src/sim/mesh_import.cpp); linked privately into libvtla.
+  find_package(assimp REQUIRED)
 endif()
 
 include(cmake/VtlaPlugin.cmake)

@@ -19,11 +19,11 @@ target_include_directories(vtla PRIVATE ${OpenCV_INCLUDE_DIRS} ${HDF5_C_INCLUDE_
 target_link_libraries(vtla PUBLIC vtla::core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS})
 if(VTLA_WITH_SIM)
-  target_link_libraries(vtla PRIVATE mujoco::mujoco OpenGL::EGL)
+  target_link_libraries(vtla PRIVATE mujoco::mujoco OpenGL::EGL assimp::assimp)
 endif()
 install(TARGETS vtla EXPORT VtlaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(VTLA_WITH_SIM)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 else()
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN sim.hpp EXCLUDE)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN sim.hpp EXCLUDE PATTERN objtac_synth.hpp EXCLUDE)
 endif()

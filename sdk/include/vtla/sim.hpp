@@ -124,6 +124,151 @@ class VTLA_API Scene {
   std::unique_ptr<Impl> impl_;
 };
 
+// A triangle mesh read from a file (mesh_import.cpp): vertices in metres (times the scale given to
+// import_mesh), faces as vertex index triples, counter-clockwise seen from outside for a closed mesh.
+struct VTLA_API MeshData {
+  std::string source;           // the file it came from (error messages)
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> faces;
+  Vec3 aabb_min{0, 0, 0};       // axis-aligned bounding box of the vertices
+  Vec3 aabb_max{0, 0, 0};
+};
+
+// Reads every mesh of a file assimp understands (OBJ, STL, PLY, glTF, ...), triangulated, with node
+// transforms applied and identical vertices joined, into one MeshData. Errors name the file: a
+// missing or unreadable file, assimp's own parse error, a file without meshes, faces that are not
+// triangles after triangulation (points, lines), an index out of range or a non-finite vertex.
+VTLA_API MeshData import_mesh(const std::string& path, double scale = 1.0);
+// Recomputes aabb_min/aabb_max from the vertices (after editing them).
+VTLA_API void update_aabb(MeshData& mesh);
+
+// Mass properties of a closed triangle mesh of uniform density (kg/m^3), by the divergence theorem
+// summed over the tetrahedra each face makes with the origin. Inertia is about the centre of mass,
+// in the mesh's axes, row-major. A mesh wound inside out (negative signed volume) is reported with
+// its faces' orientation flipped (inverted = true). Error naming the mesh's file when the volume is
+// zero or not finite (open, flat or degenerate mesh) or density <= 0.
+struct VTLA_API MassProperties {
+  double volume = 0.0;   // m^3
+  double mass = 0.0;     // kg
+  Vec3 com{0, 0, 0};     // m
+  Mat3 inertia{};        // kg m^2 about com
+  bool inverted = false;
+};
+VTLA_API MassProperties mass_properties(const MeshData& mesh, double density = 1000.0);
+
+// The mesh as a MuJoCo <mesh> asset with inline vertex= and face= attributes (MJCF text, one
+// element), so a scene needs no extra file. MuJoCo recentres a mesh on its centre of mass and
+// computes its inertia from the triangles itself; collisions use the convex hull.
+VTLA_API std::string mjcf_mesh_asset(const MeshData& mesh, const std::string& name);
+// Writes the mesh as binary STL (atomically), for tools that want a file.
+VTLA_API void write_binary_stl(const MeshData& mesh, const std::string& path);
+
+// ---- Scene assembly (scene_builder.cpp, docs/sim.md "Scene assembly") ----------------------------
+// MJCF text composed from parts: options, a floor, lights, named cameras, materials (with MuJoCo's
+// procedural textures), mesh assets, bodies made of primitive or mesh geoms with contact
+// parameters, the project's URDF robots, and raw MJCF for what has no helper (actuators, sensors,
+// equality constraints). Angles are radians throughout (<compiler angle="radian">, as MuJoCo
+// writes converted URDFs); orientations are quaternions (w, x, y, z).
+using Quat = std::array<double, 4>;
+
+// Contact parameters of a geom (MuJoCo's meaning). When two geoms touch, MuJoCo takes the larger
+// friction of the two and mixes solref/solimp by solmix weight: a geom with a tiny solmix (a
+// sensing pad) lets the touched object's stiffness decide.
+struct VTLA_API ContactSpec {
+  Vec3 friction{1.0, 0.005, 0.0001};               // sliding, torsional, rolling
+  std::array<double, 2> solref{0.02, 1.0};         // time constant (s), damping ratio
+  std::array<double, 5> solimp{0.9, 0.95, 0.001, 0.5, 2.0};
+  double solmix = 1.0;
+  int condim = 3;
+};
+
+struct VTLA_API GeomSpec {
+  std::string name;                  // optional
+  std::string type = "box";          // box | sphere | capsule | cylinder | ellipsoid | plane | mesh
+  Vec3 size{0.01, 0.01, 0.01};       // MuJoCo's sizes (half-extents, radius, half-length)
+  Vec3 pos{0, 0, 0};
+  Quat quat{1, 0, 0, 0};
+  std::string mesh;                  // asset name, type mesh
+  std::string material;              // asset name; "" uses rgba
+  std::array<double, 4> rgba{0.6, 0.6, 0.6, 1.0};
+  double mass = 0.0;                 // > 0: this mass; otherwise from density
+  double density = 1000.0;           // kg/m^3
+  ContactSpec contact;
+  int contype = 1, conaffinity = 1, group = 0;
+};
+
+// How a body moves: welded to the world, a free joint (6 DoF), or a mocap body the program moves.
+enum class BodyMotion { Fixed, Free, Mocap };
+
+struct VTLA_API BodySpec {
+  std::string name;
+  Vec3 pos{0, 0, 0};
+  Quat quat{1, 0, 0, 0};
+  BodyMotion motion = BodyMotion::Fixed;
+  std::vector<GeomSpec> geoms;
+  // Explicit inertia (mass > 0): MuJoCo then ignores the geoms' masses. Mesh bodies get one from
+  // mass_properties, because MuJoCo 2.2.2's own mesh inertia is not exact for every closed mesh.
+  double mass = 0.0;
+  Vec3 com{0, 0, 0};
+  Mat3 inertia{};                    // about com, body axes
+  std::string children;              // raw MJCF inside the body: joints, sites, child bodies
+};
+
+// A material, optionally with one of MuJoCo's procedural textures.
+struct VTLA_API MaterialSpec {
+  std::string name;
+  std::array<double, 4> rgba{1, 1, 1, 1};
+  double specular = 0.5, shininess = 0.5, reflectance = 0.0;
+  std::string texture;               // "" (none) | checker | gradient | flat (MuJoCo builtin, 2d)
+  Vec3 rgb1{0.8, 0.8, 0.8}, rgb2{0.2, 0.2, 0.2};
+  std::string mark;                  // "" | edge | cross | random
+  Vec3 markrgb{0, 0, 0};
+  double random = 0.0;               // fraction of random mark pixels (mark = random)
+  std::array<double, 2> texrepeat{1, 1};
+  int texsize = 64;
+};
+
+class VTLA_API SceneBuilder {
+ public:
+  explicit SceneBuilder(std::string model = "scene");
+  SceneBuilder& timestep(double seconds);
+  SceneBuilder& gravity(const Vec3& g);
+  // A plane at z = 0 named "floor", `half_size` metres each way, checkered grey.
+  SceneBuilder& floor(double half_size = 1.0, const ContactSpec& contact = {});
+  // A directional light pointing along `dir` from `pos`.
+  SceneBuilder& light(const std::string& name, const Vec3& pos, const Vec3& dir, double diffuse = 0.7);
+  // A fixed camera at `pos` looking at `target` (world z up in the picture), vertical fov in degrees.
+  SceneBuilder& camera(const std::string& name, const Vec3& pos, const Vec3& target, double fovy_deg = 45.0);
+  SceneBuilder& material(const MaterialSpec& material);
+  SceneBuilder& mesh(const std::string& name, const MeshData& mesh);
+  SceneBuilder& body(const BodySpec& body);
+  // One of the project's URDFs (compiled like Scene::load_urdf, written back as MJCF by MuJoCo's
+  // mj_saveLastXML, its bodies and assets merged in) under a mount body `mount` at pos/quat: Fixed
+  // welds it there, Mocap makes the mount a mocap body the program moves (set_mocap_pose). Names of
+  // the robot's links, joints and geoms are kept as they are. Errors name the URDF file.
+  SceneBuilder& robot(const std::string& urdf, const std::string& mount, const Vec3& pos = {0, 0, 0},
+                      const Quat& quat = {1, 0, 0, 0}, BodyMotion motion = BodyMotion::Fixed);
+  // Raw MJCF appended to a top-level section: asset, worldbody, actuator, sensor, equality,
+  // contact, tendon, default. Error for another section name.
+  SceneBuilder& raw(const std::string& section, const std::string& xml);
+  // Offscreen framebuffer size (for renderers larger than MuJoCo's default 640 x 480).
+  SceneBuilder& offscreen(int width, int height);
+
+  std::string xml() const;
+  // Compiles xml() under "<model>.xml" (errors name it, with MuJoCo's message).
+  Scene build() const;
+
+ private:
+  std::string model_;
+  double timestep_ = 0.002;
+  Vec3 gravity_{0, 0, -9.81};
+  int offwidth_ = 640, offheight_ = 480;
+  std::vector<std::pair<std::string, std::string>> sections_;  // (section, xml) in order added
+};
+
+// The quaternion (w, x, y, z) turning by `angle` radians about `axis` (need not be unit length).
+VTLA_API Quat axis_angle(const Vec3& axis, double angle);
+
 // A rectangular taxel grid in a pad's frame, centred on the frame's origin in the x-y plane.
 // Taxel t sits at row r = t / cols, column c = t % cols (row-major, as tactile::TactileFrame), at
 //   x = (c - (cols - 1) / 2) * pitch,   y = (r - (rows - 1) / 2) * pitch

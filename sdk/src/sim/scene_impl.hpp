@@ -28,6 +28,13 @@ std::string object_name(const mjModel* m, mjtObj type, int id);
 // The id of a named object, or Error "<source>: unknown <what> 'name' (has: a, b, c)".
 int id_of(const mjModel* m, mjtObj type, int count, const std::string& what, const std::string& name,
           const std::string& source);
+// A project URDF as MJCF parts, through MuJoCo's own conversion (urdf_mjcf.cpp): the <asset>
+// children and the <worldbody> children of the model mj_saveLastXML writes. Errors name the file.
+struct MjcfParts {
+  std::string assets;
+  std::string worldbody;
+};
+MjcfParts urdf_as_mjcf(const std::string& urdf_path);
 }  // namespace detail
 
 }  // namespace vtla::sim
