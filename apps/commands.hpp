@@ -18,6 +18,8 @@ void add_inspect_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
 void add_tactile_command(CLI::App& app);
+void add_datagen_command(CLI::App& app);  // VTLA_WITH_SIM only
+void add_objtac_command(CLI::App& app);
 
 // Shared helpers (common.cpp).
 // A registry with every plugin found on the default search path.

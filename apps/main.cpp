@@ -20,6 +20,10 @@ int main(int argc, char** argv) {
   vtla::cli::add_weights_command(app);
   vtla::cli::add_robot_command(app);
   vtla::cli::add_tactile_command(app);
+  vtla::cli::add_objtac_command(app);
+#ifdef VTLA_WITH_SIM
+  vtla::cli::add_datagen_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -233,10 +233,12 @@ class VTLA_API SceneBuilder {
   explicit SceneBuilder(std::string model = "scene");
   SceneBuilder& timestep(double seconds);
   SceneBuilder& gravity(const Vec3& g);
-  // A plane at z = 0 named "floor", `half_size` metres each way, checkered grey.
+  // A plane at z = 0 named "floor", `half_size` metres each way, checkered grey (not reflective:
+  // a reflective plane costs a second render pass).
   SceneBuilder& floor(double half_size = 1.0, const ContactSpec& contact = {});
-  // A directional light pointing along `dir` from `pos`.
-  SceneBuilder& light(const std::string& name, const Vec3& pos, const Vec3& dir, double diffuse = 0.7);
+  // A directional light pointing along `dir` from `pos`. Shadows are off unless asked for: on
+  // llvmpipe each shadow-casting light renders a 1024^2 shadow map per frame (most of a small frame's cost).
+  SceneBuilder& light(const std::string& name, const Vec3& pos, const Vec3& dir, double diffuse = 0.7, bool shadow = false);
   // A fixed camera at `pos` looking at `target` (world z up in the picture), vertical fov in degrees.
   SceneBuilder& camera(const std::string& name, const Vec3& pos, const Vec3& target, double fovy_deg = 45.0);
   SceneBuilder& material(const MaterialSpec& material);
@@ -251,6 +253,10 @@ class VTLA_API SceneBuilder {
   // Raw MJCF appended to a top-level section: asset, worldbody, actuator, sensor, equality,
   // contact, tendon, default. Error for another section name.
   SceneBuilder& raw(const std::string& section, const std::string& xml);
+  // MuJoCo's memory: constraint rows, contacts, and the stack in mjtNums. MuJoCo's automatic stack
+  // grows with njmax^2 (njmax 2000 makes a 160 MB stack that mj_makeData clears: 0.4 s per scene),
+  // so the builder sets it: defaults 600, 200 and 500000 (4 MB), ample for a few bodies in contact.
+  SceneBuilder& size(int njmax, int nconmax, int nstack);
   // Offscreen framebuffer size (for renderers larger than MuJoCo's default 640 x 480).
   SceneBuilder& offscreen(int width, int height);
 
@@ -263,6 +269,7 @@ class VTLA_API SceneBuilder {
   double timestep_ = 0.002;
   Vec3 gravity_{0, 0, -9.81};
   int offwidth_ = 640, offheight_ = 480;
+  int njmax_ = 600, nconmax_ = 200, nstack_ = 500000;
   std::vector<std::pair<std::string, std::string>> sections_;  // (section, xml) in order added
 };
 
@@ -390,6 +397,10 @@ class VTLA_API Renderer {
   Renderer& operator=(const Renderer&) = delete;
   ~Renderer();
 
+  // Serves another scene from now on, keeping the EGL context: its meshes and textures are
+  // uploaded anew, but the context (and llvmpipe's compiled pipeline variants, most of a new
+  // renderer's 0.3 s) is reused. Renders of the previous scene are refused afterwards.
+  void attach(Scene& scene);
   int width() const noexcept;
   int height() const noexcept;
   CameraImage render(Scene& scene, const std::string& camera);

@@ -40,30 +40,39 @@ Renderer::Renderer(Scene& scene, int width, int height) : impl_(std::make_unique
     throw Error(scene.source(), "render size " + std::to_string(width) + "x" + std::to_string(height) + " out of range 1..8192");
   install_mujoco_handlers();
   impl_->egl = std::make_unique<detail::EglContext>();  // EglError when EGL cannot be had
-  mjModel* m = scene.model();
-  impl_->model = m;
   impl_->width = width;
   impl_->height = height;
+  attach(scene);
+}
+
+void Renderer::attach(Scene& scene) {
+  Impl& I = *impl_;
+  I.egl->make_current();
+  if (I.have_con) mjr_freeContext(&I.con);
+  if (I.have_scn) mjv_freeScene(&I.scn);
+  I.have_con = I.have_scn = false;
+  mjModel* m = scene.model();
+  I.model = m;
   // The offscreen framebuffer is sized from the model when the context is made.
-  m->vis.global.offwidth = std::max(m->vis.global.offwidth, width);
-  m->vis.global.offheight = std::max(m->vis.global.offheight, height);
-  mjv_defaultOption(&impl_->opt);
-  mjv_defaultScene(&impl_->scn);
-  mjr_defaultContext(&impl_->con);
+  m->vis.global.offwidth = std::max(m->vis.global.offwidth, I.width);
+  m->vis.global.offheight = std::max(m->vis.global.offheight, I.height);
+  mjv_defaultOption(&I.opt);
+  mjv_defaultScene(&I.scn);
+  mjr_defaultContext(&I.con);
   try {
-    mjv_makeScene(m, &impl_->scn, 2000);
-    impl_->have_scn = true;
-    mjr_makeContext(m, &impl_->con, mjFONTSCALE_100);
-    impl_->have_con = true;
+    mjv_makeScene(m, &I.scn, 2000);
+    I.have_scn = true;
+    mjr_makeContext(m, &I.con, mjFONTSCALE_100);
+    I.have_con = true;
   } catch (const Error& e) {
     throw EglError("MuJoCo could not set up OpenGL rendering on the EGL context: " + e.message(), eglGetError(), false);
   }
-  mjr_setBuffer(mjFB_OFFSCREEN, &impl_->con);
-  if (impl_->con.currentBuffer != mjFB_OFFSCREEN)
+  mjr_setBuffer(mjFB_OFFSCREEN, &I.con);
+  if (I.con.currentBuffer != mjFB_OFFSCREEN)
     throw EglError("MuJoCo's offscreen framebuffer is not available on this OpenGL context", 0, false);
-  if (impl_->con.offWidth < width || impl_->con.offHeight < height)
-    throw EglError("offscreen framebuffer is " + std::to_string(impl_->con.offWidth) + "x" +
-                       std::to_string(impl_->con.offHeight) + ", smaller than the requested size",
+  if (I.con.offWidth < I.width || I.con.offHeight < I.height)
+    throw EglError("offscreen framebuffer is " + std::to_string(I.con.offWidth) + "x" +
+                       std::to_string(I.con.offHeight) + ", smaller than the requested size",
                    0, false);
 }
 

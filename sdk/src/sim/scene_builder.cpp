@@ -94,10 +94,18 @@ SceneBuilder& SceneBuilder::offscreen(int width, int height) {
   return *this;
 }
 
+SceneBuilder& SceneBuilder::size(int njmax, int nconmax, int nstack) {
+  if (njmax < 1 || nconmax < 1 || nstack < 1000) throw Error(model_, "size: njmax, nconmax >= 1 and nstack >= 1000");
+  njmax_ = njmax;
+  nconmax_ = nconmax;
+  nstack_ = nstack;
+  return *this;
+}
+
 SceneBuilder& SceneBuilder::floor(double half_size, const ContactSpec& contact) {
   if (!(half_size > 0.0)) throw Error(model_, "floor half size must be > 0 m");
   raw("asset", "<texture name=\"floor_tex\" type=\"2d\" builtin=\"checker\" rgb1=\"0.55 0.55 0.55\" rgb2=\"0.45 0.45 0.45\" width=\"64\" height=\"64\"/>"
-               "<material name=\"floor_mat\" texture=\"floor_tex\" texrepeat=\"8 8\" reflectance=\"0.05\"/>");
+               "<material name=\"floor_mat\" texture=\"floor_tex\" texrepeat=\"8 8\"/>");
   GeomSpec g;
   g.name = "floor";
   g.type = "plane";
@@ -107,12 +115,12 @@ SceneBuilder& SceneBuilder::floor(double half_size, const ContactSpec& contact) 
   return raw("worldbody", geom_xml(g, model_));
 }
 
-SceneBuilder& SceneBuilder::light(const std::string& name, const Vec3& pos, const Vec3& dir, double diffuse) {
+SceneBuilder& SceneBuilder::light(const std::string& name, const Vec3& pos, const Vec3& dir, double diffuse, bool shadow) {
   check_name(name, "a light");
   const Vec3 d = unit(dir, model_ + ": light '" + name + "'");
   const std::string df = num(diffuse) + " " + num(diffuse) + " " + num(diffuse);
   return raw("worldbody", "<light" + attr("name", name) + attr("pos", nums(pos)) + attr("dir", nums(d)) +
-                              attr("directional", "true") + attr("diffuse", df) + attr("specular", "0.2 0.2 0.2") + "/>");
+                              attr("directional", "true") + attr("castshadow", shadow ? "true" : "false") + attr("diffuse", df) + attr("specular", "0.2 0.2 0.2") + "/>");
 }
 
 SceneBuilder& SceneBuilder::camera(const std::string& name, const Vec3& pos, const Vec3& target, double fovy_deg) {
@@ -197,7 +205,8 @@ std::string SceneBuilder::xml() const {
   std::string s = "<mujoco" + attr("model", model_) + ">\n";
   s += "  <compiler angle=\"radian\" autolimits=\"true\"/>\n";
   s += "  <option" + attr("timestep", num(timestep_)) + attr("gravity", nums(gravity_)) + "/>\n";
-  s += "  <size njmax=\"2000\" nconmax=\"500\"/>\n";
+  s += "  <size" + attr("njmax", std::to_string(njmax_)) + attr("nconmax", std::to_string(nconmax_)) +
+       attr("nstack", std::to_string(nstack_)) + "/>\n";
   s += "  <visual><global" + attr("offwidth", std::to_string(offwidth_)) + attr("offheight", std::to_string(offheight_)) +
        "/><quality shadowsize=\"1024\"/></visual>\n";
   for (const char* sec : kSections) {

@@ -3,3 +3,8 @@
 # MuJoCo is linked directly only to exercise its error/warning hooks.
 vtla_add_test(test_sim SOURCES test_scene.cpp test_taxels.cpp test_render.cpp test_mesh.cpp test_scene_builder.cpp
   LINK vtla::vtla mujoco::mujoco)
+
+# Synthetic ObjTac: the object table, label-following physics, the touch process, and
+# `vtla datagen objtac --scale 0.02` end to end (read back, synchronised, linear probe).
+vtla_add_test(test_objtac_synth SOURCES test_objtac_synth.cpp LINK vtla::vtla)
+add_dependencies(test_objtac_synth vtla_cli)
