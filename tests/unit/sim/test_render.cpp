@@ -93,6 +93,13 @@ TEST(SimRender, RendererIsBoundToItsScene) {
   }
   EXPECT_THROW(r->render(b, "top"), Error);
   EXPECT_THROW(Renderer(a, 0, 10), Error);
+  // attach() moves the renderer (and its EGL context) to another scene: the same picture there,
+  // and the first scene is refused from then on.
+  const CameraImage pa = r->render(a, "top");
+  r->attach(b);
+  const CameraImage pb = r->render(b, "top");
+  EXPECT_EQ(pa.rgb, pb.rgb);
+  EXPECT_THROW(r->render(a, "top"), Error);
 }
 
 }  // namespace
