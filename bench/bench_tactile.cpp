@@ -65,8 +65,10 @@ void touch(benchmark::State& state, bool video) {
 }
 void BM_TouchStepsNoRender(benchmark::State& state) { touch(state, false); }
 void BM_TouchStepsRender224(benchmark::State& state) { touch(state, true); }
-BENCHMARK(BM_TouchStepsNoRender)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TouchStepsRender224)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond);
+// Process CPU time: llvmpipe renders on worker threads of its own. Rates are per CPU second, which
+// on a shared machine is steadier than wall time.
+BENCHMARK(BM_TouchStepsNoRender)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+BENCHMARK(BM_TouchStepsRender224)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 void BM_TouchSceneSetup(benchmark::State& state) {
   synth::TouchOptions opt;
@@ -77,7 +79,7 @@ void BM_TouchSceneSetup(benchmark::State& state) {
     benchmark::DoNotOptimize(&tp);
   }
 }
-BENCHMARK(BM_TouchSceneSetup)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TouchSceneSetup)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 

@@ -105,6 +105,18 @@ if [ ! -e "$tmp/x.png" ]; then ok; else bad "tactile: a failed render left $tmp/
 printf 'name: x\npads:\n  - {name: a, grid: [2, 2], pitch_mm: 3, at: [0, 0], colour: red}\n' >"$tmp/badlayout.yaml"
 expect_error tactile.layout.bad "badlayout.yaml:3:.*unknown key 'colour'" -- "$vtla" tactile layout "$tmp/badlayout.yaml"
 
+# objtac probe and datagen: bad input is one clear line (the datagen run itself is test_objtac_synth).
+expect_error objtac.probe.missing "$tmp/nowhere: not a folder" -- "$vtla" objtac probe "$tmp/nowhere"
+mkdir -p "$tmp/probe_empty"
+expect_error objtac.probe.empty "no touches found" -- "$vtla" objtac probe "$tmp/probe_empty"
+expect_error objtac.probe.by "'frame' is not one of object, trial" -- "$vtla" objtac probe "$tmp/probe_empty" --by frame
+if "$vtla" --help 2>/dev/null | grep -q "datagen"; then
+  printf 'objects:\n  - {name: A, material: stone, roughness: rough, hardness: rigid, shape: box, size_mm: [1, 2, 3]}\n' >"$tmp/table.yaml"
+  expect_error datagen.table "table.yaml:2:.*material 'stone'" -- "$vtla" datagen objtac --out "$tmp/dg" --objects "$tmp/table.yaml" --quiet
+  mkdir -p "$tmp/dg_full" && touch "$tmp/dg_full/x"
+  expect_error datagen.nonempty "dg_full: already exists and is not an empty folder" -- "$vtla" datagen objtac --out "$tmp/dg_full" --quiet
+fi
+
 # IK round trip: FK of the IK solution reproduces the target translation.
 q=$("$vtla" robot ik configs/robots/ur5.urdf --tip tool0 --pose 0.4,0.2,0.3,0,1,0,0 2>/dev/null)
 fk=$("$vtla" robot fk configs/robots/ur5.urdf --tip tool0 --q "$q" 2>/dev/null | awk 'NR<=3 {printf "%s ", $4}')

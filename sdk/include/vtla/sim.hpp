@@ -11,6 +11,9 @@
 //   std::vector<tactile::Force3> f = pad.forces(scene);          // N per taxel, pad frame
 //   sim::Renderer cam(scene, 64, 48);                            // sim::EglError when no EGL
 //   sim::CameraImage img = cam.render(scene, "front");           // RGB + depth in metres
+//   sim::MeshData mesh = sim::import_mesh("mug.obj", 1e-3);       // assimp; Error naming the file
+//   sim::MassProperties mp = sim::mass_properties(mesh, 2300.0);  // volume, COM, inertia
+//   sim::SceneBuilder b("task");                                  // MJCF from parts + URDF robots
 #include <array>
 #include <cstdint>
 #include <memory>

@@ -261,7 +261,6 @@ TrialStats TouchProcess::run(const TrialPlan& plan, ObjTacTrial& trial) {
   Impl& I = *impl_;
   if (plan.cycles.empty()) throw Error("touch process", "trial plan has no cycles");
   sim::Scene& sc = *I.scene;
-  mjModel* m = sc.model();
   mjData* d = sc.data();
   sc.reset();
   tactile::SensorModel sensor(I.sensor, derive_seed(I.seed, 5));
@@ -369,7 +368,6 @@ TrialStats TouchProcess::run(const TrialPlan& plan, ObjTacTrial& trial) {
   st.tactile_samples = static_cast<int64_t>(trial.tactile.timestamps.size());
   st.frames = static_cast<int64_t>(trial.video_timestamps.size());
   st.sim_seconds = static_cast<double>(n) * kDt;
-  (void)m;
   return st;
 }
 

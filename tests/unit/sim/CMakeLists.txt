@@ -6,5 +6,5 @@ vtla_add_test(test_sim SOURCES test_scene.cpp test_taxels.cpp test_render.cpp te
 
 # Synthetic ObjTac: the object table, label-following physics, the touch process, and
 # `vtla datagen objtac --scale 0.02` end to end (read back, synchronised, linear probe).
-vtla_add_test(test_objtac_synth SOURCES test_objtac_synth.cpp LINK vtla::vtla)
-add_dependencies(test_objtac_synth vtla_cli)
+vtla_add_test(test_sim_objtac SOURCES test_sim_objtac.cpp LINK vtla::vtla)
+add_dependencies(test_sim_objtac vtla_cli)
