@@ -93,3 +93,36 @@ presets:
     tactile:
       - {key: tactile/hand, layout: ../sensors/paxini_hand.yaml, size: 224, mode: fixed}
     prompt: pick up the coffee bottle and move it to the plate
+  # --- Diffusion Policy family (VA / VTA): DP's defaults, chunk 64 as the paper -----------
+  dp_cameras:
+    type: encoder.resnet
+    inputs: [images/base, images/wrist]
+    image_size: 224
+    out_width: 64
+  dp_state:
+    type: encoder.state
+    state_dim: 10
+    width: 10
+  dp_tactile:
+    type: encoder.resnet
+    inputs: [tactile/gripper]
+    image_size: 224
+    out_width: 64
+  dp_fusion:
+    type: fusion.concat
+    widths: [64, 10]
+    lengths: [2, 1]   # 138
+  dp_fusion_tactile:
+    type: fusion.concat
+    widths: [64, 10, 64]
+    lengths: [2, 1, 1]
+  dp_head:
+    type: action_head.diffusion
+    horizon: 64
+    action_dim: 10
+    global_cond_dim: 138
+  dp_head_tactile:
+    preset: dp_head
+    global_cond_dim: 202
+  dp_observation:
+    preset: gripper_observation

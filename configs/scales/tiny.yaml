@@ -94,3 +94,48 @@ presets:
     tactile:
       - {key: tactile/hand, layout: ../sensors/paxini_hand.yaml, size: 32, mode: fixed}
     prompt: pick up the coffee bottle and move it to the plate
+  # --- Diffusion Policy family (VA / VTA) ------------------------------------------------
+  dp_cameras:         # one ResNet-18 (GroupNorm, spatial softmax) per camera, at a quarter of DP's width
+    type: encoder.resnet
+    inputs: [images/base, images/wrist]
+    image_size: 64
+    width: 16
+    group_size: 8
+    num_keypoints: 16
+    out_width: 32
+  dp_state:
+    type: encoder.state
+    state_dim: 10
+    width: 10
+  dp_tactile:         # VTA: a ResNet-18 on the tactile image
+    type: encoder.resnet
+    inputs: [tactile/gripper]
+    image_size: 64
+    width: 16
+    group_size: 8
+    num_keypoints: 16
+    out_width: 32
+  dp_fusion:
+    type: fusion.concat
+    widths: [32, 10]
+    lengths: [2, 1]   # 2 cameras x 32 + state 10 = 74
+  dp_fusion_tactile:
+    type: fusion.concat
+    widths: [32, 10, 32]
+    lengths: [2, 1, 1]
+  dp_head:
+    type: action_head.diffusion
+    horizon: 16
+    action_dim: 10
+    global_cond_dim: 74
+    down_dims: [32, 64, 128]
+    diffusion_step_embed_dim: 32
+  dp_head_tactile:
+    preset: dp_head
+    global_cond_dim: 106
+  dp_observation:     # the ResNet's spatial softmax needs >= 64 px (32 px leaves a 1x1 map at layer4)
+    cameras: [images/base, images/wrist]
+    image_size: 64
+    tactile:
+      - {key: tactile/gripper, layout: ../sensors/paxini_gripper.yaml, size: 64, mode: fixed}
+    prompt: pick up the short can and move it to the plate

@@ -45,15 +45,42 @@ expect_error config.malformed "broken.yaml:[0-9]+" -- "$vtla" config resolve "$t
 expect_error config.badset "runtime" -- "$vtla" config resolve configs/variants/omnivtla.yaml --set runtime
 
 # inspect
-expect_ok inspect "policy.end_effector +end_effector.parallel_gripper" -- "$vtla" inspect configs/variants/omnivtla.yaml
-expect_ok inspect.total "^total parameters: 0" -- "$vtla" inspect configs/variants/omnivtla.yaml
-expect_ok inspect.json '"total_params": 0' -- "$vtla" inspect configs/variants/omnivtla.yaml --json
+expect_ok inspect "policy.encoders.2 +encoder.dual" -- "$vtla" inspect configs/variants/omnivtla.yaml
+expect_ok inspect.ee "policy.end_effector +end_effector.parallel_gripper" -- "$vtla" inspect configs/variants/omnivtla.yaml
+expect_ok inspect.total "^total parameters: [1-9][0-9]* " -- "$vtla" inspect configs/variants/omnivtla.yaml
+expect_ok inspect.json '"total_params": [1-9]' -- "$vtla" inspect configs/variants/omnivtla.yaml --json
 expect_ok inspect.json.modules '"type": "end_effector.parallel_gripper"' -- "$vtla" inspect configs/variants/omnivtla.yaml --json
+expect_ok inspect.paper "^total parameters: [0-9]+ \(3\.[0-9]+B\)" -- "$vtla" inspect configs/variants/vla_pi0.yaml --scale paper
+expect_error inspect.scale "scale 'huge' not found.*paper" -- "$vtla" inspect configs/variants/omnivtla.yaml --scale huge
+expect_error inspect.preset "unknown preset 'camras'.*cameras" -- "$vtla" inspect configs/variants/omnivtla.yaml --set policy.encoders.0.preset=camras
 expect_error inspect.unknown.type "unknown end_effector type 'end_effector.claw'.*known end_effector types: end_effector.dexterous_hand \(from .*\)" -- \
   "$vtla" inspect configs/variants/omnivtla.yaml --set policy.end_effector.type=end_effector.claw
 expect_error inspect.unknown.key "frobnicate" -- "$vtla" inspect configs/variants/omnivtla.yaml --set policy.end_effector.frobnicate=1
 expect_error inspect.bad.choice "state" -- "$vtla" inspect configs/variants/omnivtla.yaml --set policy.end_effector.state=quaternion
 expect_error inspect.top.key "polcy" -- "$vtla" inspect configs/variants/omnivtla.yaml --set polcy.x=1
+
+# act / encode
+expect_ok act.example "images/base +uint8 \[64, 64, 3\]" -- "$vtla" act configs/variants/omnivtla.yaml --random-init --example-obs "$tmp/obs.safetensors"
+expect_ok act "actions \[1, 10, 10\]" -- "$vtla" act configs/variants/omnivtla.yaml --random-init --obs "$tmp/obs.safetensors" \
+  --prompt "pick up the can" --out "$tmp/chunk1.safetensors" --seed 3
+"$vtla" act configs/variants/omnivtla.yaml --random-init --obs "$tmp/obs.safetensors" --prompt "pick up the can" \
+  --out "$tmp/chunk2.safetensors" --seed 3 >/dev/null 2>&1
+if cmp -s "$tmp/chunk1.safetensors" "$tmp/chunk2.safetensors"; then ok; else bad "act: the same seed gave a different chunk"; fi
+expect_ok act.out "commands/tool_pose +F64 +\[1, 10, 4, 4\]" -- "$vtla" weights inspect "$tmp/chunk1.safetensors"
+expect_error act.noinit "needs .*siglip_vision.safetensors.*vtla pretrain.*--random-init" -- env VTLA_WEIGHTS_DIR="$tmp/none" \
+  "$vtla" act configs/variants/omnivtla.yaml --obs "$tmp/obs.safetensors" --out "$tmp/x.safetensors"
+"$vtla" act configs/variants/vla_pi0.yaml --random-init --example-obs "$tmp/obs_notac.safetensors" >/dev/null 2>&1
+expect_error act.missing "missing observation 'tactile/gripper' \[108, 3\]" -- "$vtla" act configs/variants/omnivtla.yaml --random-init \
+  --obs "$tmp/obs_notac.safetensors" --out "$tmp/x.safetensors"
+if [ ! -e "$tmp/x.safetensors" ]; then ok; else bad "act: a failed run left its output"; fi
+printf 'type: encoder.vit\nflavour: clip\ninputs: [tactile/gripper]\nimage_size: 32\npatch_size: 8\nwidth: 32\ndepth: 1\nheads: 2\n' >"$tmp/enc.yaml"
+if /usr/bin/python3 -c "import torch" 2>/dev/null; then
+  /usr/bin/python3 -c "import sys; sys.path.insert(0, 'tests/parity/twins'); import st_io, torch; \
+st_io.save({'input': torch.rand(2, 3, 32, 32) * 2 - 1}, '$tmp/in.safetensors'); st_io.save({'input': torch.rand(2, 3, 16, 16)}, '$tmp/small.safetensors')"
+  expect_ok encode "output \[2, 17, 32\]" -- "$vtla" encode "$tmp/enc.yaml" --random-init --input "$tmp/in.safetensors" --out "$tmp/tok.safetensors"
+  expect_error encode.size "tactile/gripper.*16, 16" -- "$vtla" encode "$tmp/enc.yaml" --random-init --input "$tmp/small.safetensors" --out "$tmp/tok.safetensors"
+fi
+expect_error encode.noweights "--weights FILE or --random-init" -- "$vtla" encode "$tmp/enc.yaml" --input "$tmp/in.safetensors" --out "$tmp/tok.safetensors"
 
 # weights inspect
 expect_ok weights "^[a-z_]+ +F32 +\[" -- "$vtla" weights inspect "$fixtures/safetensors/numpy_written.safetensors"

@@ -1,0 +1,14 @@
+# The Diffusion Policy family (the paper's VA/VTA baselines) on the UR5 + two-finger gripper:
+# ResNet-18 per camera + the state, concatenated into a global condition, ConditionalUnet1D
+# diffusion head (DDPM training, DDIM sampling). No language.
+policy:
+  observation: {preset: dp_observation}
+  encoders:
+    - {preset: dp_cameras}
+    - {preset: dp_state}
+  fusion: {preset: dp_fusion}
+  action_head: {preset: dp_head}
+  end_effector:
+    type: end_effector.parallel_gripper
+    urdf: ../../robots/ur5_gripper.urdf
+    state: eef

@@ -1,0 +1,14 @@
+# The pi0 family on the UR5 + two-finger tactile gripper: cameras + prompt through the Gemma-style
+# prefix transformer, the flow-matching action expert, 10-D actions. Variants add a tactile block
+# to `policy.encoders` (lists replace, so each variant lists its encoders).
+policy:
+  observation: {preset: gripper_observation}
+  encoders:
+    - {preset: cameras}
+    - {preset: prompt}
+  fusion: {preset: backbone}
+  action_head: {preset: flow_expert}
+  end_effector:
+    type: end_effector.parallel_gripper
+    urdf: ../../robots/ur5_gripper.urdf
+    state: eef
