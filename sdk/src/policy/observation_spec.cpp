@@ -62,6 +62,13 @@ ObservationSpec ObservationSpec::from_config(const ConfigNode& block) {
   return s;
 }
 
+void ObservationSpec::restrict_to(const std::vector<std::string>& keys_read) {
+  auto read = [&](const std::string& k) { return std::find(keys_read.begin(), keys_read.end(), k) != keys_read.end(); };
+  cameras_.erase(std::remove_if(cameras_.begin(), cameras_.end(), [&](const std::string& c) { return !read(c); }), cameras_.end());
+  tactile_.erase(std::remove_if(tactile_.begin(), tactile_.end(), [&](const TactileGroup& g) { return !read(g.key); }),
+                 tactile_.end());
+}
+
 torch::Tensor render_tactile(const TactileGroup& group, const torch::Tensor& forces) {
   const int n = group.layout.total_taxels();
   if (forces.dim() != 3 || forces.size(1) != n || forces.size(2) != 3)

@@ -2,6 +2,7 @@
 // The `policy.observation` block: which cameras (uint8 [B,S,S,3] or float [B,3,S,S]), which
 // tactile groups (raw taxel forces [B,n,3] in newtons, rendered here into tactile images the
 // encoders read), the default prompt. Internal to libvtla.
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,10 @@ class ObservationSpec {
   ObservationSpec() = default;
   // `block` is policy.observation (may be empty: then nothing is checked or rendered).
   static ObservationSpec from_config(const ConfigNode& block);
+
+  // Keeps only the cameras and tactile groups some encoder reads (a variant without touch neither
+  // asks for nor renders the tactile group its family declares).
+  void restrict_to(const std::vector<std::string>& keys_read);
 
   const std::vector<std::string>& cameras() const { return cameras_; }
   const std::vector<TactileGroup>& tactile() const { return tactile_; }

@@ -82,6 +82,10 @@ Policy Policy::from_node(const ConfigNode& config, PluginRegistry& registry, con
   impl->config = c.checked_config();
   const ConfigNode& policy = impl->config.at("policy");
   impl->spec = detail::ObservationSpec::from_config(policy.at("observation"));
+  std::vector<std::string> keys_read;
+  for (const auto& enc : c.encoders())
+    for (const auto& k : enc->input_keys()) keys_read.push_back(k);
+  impl->spec.restrict_to(keys_read);
   const ConfigNode& head = policy.at("action_head");
   impl->head_state_dim = head.get_int("state_dim", -1);
   impl->meta = options.meta;
