@@ -196,6 +196,9 @@ Observation Policy::prepare(const Observation& raw) const {
 }
 
 torch::Tensor Policy::predict(const Observation& obs, const ActOptions& options) {
+  // Inference mode, not just no-grad: no version counters or autograd metadata on any tensor made
+  // here (the result is an inference tensor: read it, copy it; in-place use outside needs .clone()).
+  c10::InferenceMode inference;
   torch::Tensor state;
   Context ctx = impl_->context(obs, state, options.use_cache);
   torch::Generator gen = at::detail::createCPUGenerator(options.seed);
@@ -204,7 +207,7 @@ torch::Tensor Policy::predict(const Observation& obs, const ActOptions& options)
 }
 
 ActionChunk Policy::act(const Observation& obs, const std::vector<RobotState>& current, const ActOptions& options) {
-  torch::NoGradGuard no_grad;
+  c10::InferenceMode inference;
   ActionChunk chunk;
   chunk.actions = predict(obs, options);
   const int64_t B = chunk.actions.size(0), H = chunk.actions.size(1), A = chunk.actions.size(2);
