@@ -4,7 +4,7 @@
 # nothing but their entry point, so there is no shared copy to version.
 add_library(vtla_nn STATIC
   src/param_factory.cpp src/layers.cpp src/attention.cpp src/activations.cpp src/gemma.cpp
-  src/init_weights.cpp)
+  src/init_weights.cpp src/attention_plan.cpp)
 add_library(vtla::nn ALIAS vtla_nn)
 target_include_directories(vtla_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtla_nn PUBLIC vtla::core)

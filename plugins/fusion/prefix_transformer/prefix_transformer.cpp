@@ -12,6 +12,7 @@
 #include "vtla/core/fusion.hpp"
 #include "vtla/core/plugin.hpp"
 #include "vtla/nn/attention.hpp"
+#include "vtla/nn/attention_plan.hpp"
 #include "vtla/nn/gemma.hpp"
 #include "vtla/nn/layers.hpp"
 #include "vtla/nn/param_factory.hpp"
@@ -74,13 +75,14 @@ class PrefixTransformer : public vtla::Fusion {
     vtla::Context ctx;
     ctx.prefix_valid = torch::cat(valids, 1);
     ctx.prefix_ar = torch::cat(ars, 0);
-    const torch::Tensor mask = vtla::nn::prefix_mask(ctx.prefix_valid, ctx.prefix_ar);
-    const torch::Tensor positions = vtla::nn::positions_from_valid(ctx.prefix_valid);
+    // One mask and one RoPE table for all layers.
+    const vtla::nn::AttentionMask mask = vtla::nn::AttentionMask::make(vtla::nn::prefix_mask(ctx.prefix_valid, ctx.prefix_ar));
+    const vtla::nn::RopeTable rope = (*layers_)[0].rope_table(vtla::nn::positions_from_valid(ctx.prefix_valid));
     const int64_t depth = layers_->depth();
     for (int64_t l = 0; l < depth; ++l) {
       const vtla::nn::GemmaLayer& layer = (*layers_)[l];
       const bool last = l == depth - 1;
-      vtla::nn::GemmaQKV qkv = layer.project(x, positions, /*with_query=*/!last);
+      vtla::nn::GemmaQKV qkv = layer.project(x, rope, /*with_query=*/!last);
       ctx.keys.push_back(qkv.k);
       ctx.values.push_back(qkv.v);
       if (!last) x = layer.finish(x, vtla::nn::attention(qkv.q, qkv.k, qkv.v, mask, layer.query_scale()));

@@ -94,47 +94,74 @@ void FlowMatchingHead::check_state(const torch::Tensor& state, int64_t batch) co
   if (!all_finite(state)) throw Error(kType, "observation 'state' " + shape(state) + " contains NaN or Inf");
 }
 
-torch::Tensor FlowMatchingHead::time_embedding(const torch::Tensor& t) const {
+torch::Tensor FlowMatchingHead::time_frequencies(torch::Device device) const {
   const int64_t half = sizes_.width / 2;
-  auto f64 = torch::TensorOptions().dtype(torch::kFloat64).device(t.device());
+  auto f64 = torch::TensorOptions().dtype(torch::kFloat64).device(device);
   torch::Tensor fraction = torch::linspace(0.0, 1.0, half, f64);
   torch::Tensor period = min_period_ * torch::pow(max_period_ / min_period_, fraction);
-  torch::Tensor arg = t.to(torch::kFloat64).unsqueeze(1) * (2.0 * M_PI / period).unsqueeze(0);  // [B,W/2]
-  return torch::cat({torch::sin(arg), torch::cos(arg)}, 1).to(action_in_proj_->weight.scalar_type());
+  return 2.0 * M_PI / period;
+}
+
+namespace {
+torch::Tensor embed_time(const torch::Tensor& t, const torch::Tensor& freq, torch::ScalarType dtype) {
+  torch::Tensor arg = t.to(torch::kFloat64).unsqueeze(1) * freq.unsqueeze(0);  // [B,W/2]
+  return torch::cat({torch::sin(arg), torch::cos(arg)}, 1).to(dtype);
+}
+}  // namespace
+
+torch::Tensor FlowMatchingHead::time_embedding(const torch::Tensor& t) const {
+  return embed_time(t, time_frequencies(t.device()), action_in_proj_->weight.scalar_type());
+}
+
+FlowMatchingHead::SuffixPlan FlowMatchingHead::plan(const Context& ctx, const torch::Tensor& state) const {
+  SuffixPlan p;
+  int64_t N = 0;
+  check_context(ctx, p.batch, N);
+  check_state(state, p.batch);
+  const auto dev = ctx.keys.front().device();
+  const auto long_opts = torch::TensorOptions().dtype(torch::kLong).device(dev);
+  if (state_dim_ > 0) p.state_token = state_proj_->forward(state.to(dev)).unsqueeze(1);
+  const int64_t S = horizon_ + (state_dim_ > 0 ? 1 : 0);
+  // Suffix positions continue after each element's valid prefix tokens.
+  torch::Tensor positions =
+      ctx.prefix_valid.to(dev).to(torch::kLong).sum(1, /*keepdim=*/true) + torch::arange(S, long_opts).unsqueeze(0);
+  p.rope = (*layers_)[0].rope_table(positions);
+  p.mask = nn::AttentionMask::make(suffix_mask(ctx));
+  p.time_freq = time_frequencies(dev);
+  return p;
 }
 
 torch::Tensor FlowMatchingHead::velocity(const Context& ctx, const torch::Tensor& state, const torch::Tensor& x_t,
                                          const torch::Tensor& t) const {
-  int64_t B = 0, N = 0;
-  check_context(ctx, B, N);
-  check_state(state, B);
+  return velocity(ctx, plan(ctx, state), x_t, t);
+}
+
+torch::Tensor FlowMatchingHead::velocity(const Context& ctx, const SuffixPlan& plan, const torch::Tensor& x_t,
+                                         const torch::Tensor& t) const {
+  const int64_t B = plan.batch;
   const std::vector<int64_t> want_x{B, horizon_, action_dim_};
   if (!x_t.defined() || shape_of(x_t) != want_x)
     throw Error(kType, "noisy actions x_t are " + shape(x_t) + ", expected [B, horizon, action_dim] = " +
                            shape_string(want_x));
   if (!t.defined() || shape_of(t) != std::vector<int64_t>{B})
     throw Error(kType, "time is " + shape(t) + ", expected [B] = [" + num(B) + "]");
-  const auto dev = x_t.device();
-  const auto long_opts = torch::TensorOptions().dtype(torch::kLong).device(dev);
 
   // Suffix tokens: [state], then H action tokens mixed with the time embedding.
-  torch::Tensor time = time_embedding(t).unsqueeze(1).expand({B, horizon_, sizes_.width});
+  torch::Tensor time = embed_time(t, plan.time_freq, action_in_proj_->weight.scalar_type())
+                           .unsqueeze(1)
+                           .expand({B, horizon_, sizes_.width});
   torch::Tensor actions = action_in_proj_->forward(x_t);
   torch::Tensor x = action_time_mlp_out_->forward(
       nn::silu(action_time_mlp_in_->forward(torch::cat({actions, time}, 2))));
-  if (state_dim_ > 0) x = torch::cat({state_proj_->forward(state).unsqueeze(1), x}, 1);
+  if (state_dim_ > 0) x = torch::cat({plan.state_token, x}, 1);
   const int64_t S = x.size(1);
-  const torch::Tensor mask = suffix_mask(ctx);
-  // Suffix positions continue after each element's valid prefix tokens.
-  torch::Tensor positions =
-      ctx.prefix_valid.to(dev).to(torch::kLong).sum(1, /*keepdim=*/true) + torch::arange(S, long_opts).unsqueeze(0);
 
   for (int64_t l = 0; l < layers_->depth(); ++l) {
     const nn::GemmaLayer& layer = (*layers_)[l];
-    nn::GemmaQKV qkv = layer.project(x, positions);
+    nn::GemmaQKV qkv = layer.project(x, plan.rope);
     torch::Tensor k = torch::cat({ctx.keys[static_cast<size_t>(l)].to(qkv.k.dtype()), qkv.k}, 2);
     torch::Tensor v = torch::cat({ctx.values[static_cast<size_t>(l)].to(qkv.v.dtype()), qkv.v}, 2);
-    x = layer.finish(x, nn::attention(qkv.q, k, v, mask, layer.query_scale()));
+    x = layer.finish(x, nn::attention(qkv.q, k, v, plan.mask, layer.query_scale()));
   }
   x = norm_->forward(x).narrow(1, S - horizon_, horizon_);
   return action_out_proj_->forward(x);
@@ -208,13 +235,15 @@ torch::Tensor FlowMatchingHead::sample(const Context& ctx, const torch::Tensor& 
     throw Error(kType, "context extra 'noise' is " + shape(x) + ", expected " + shape_string(want));
   const double dt = -1.0 / steps;
   double t = 1.0;
+  // With the cache the context is the same at every step, and so is the plan.
+  const SuffixPlan cached = ctx.recompute ? SuffixPlan{} : plan(ctx, state);
   for (int i = 0; i < steps; ++i) {
     torch::Tensor time = torch::full({B}, t, opts);
     if (ctx.recompute) {
       const Context fresh = ctx.recompute();
-      x = x + dt * velocity(fresh, state, x, time);
+      x = x + dt * velocity(fresh, plan(fresh, state), x, time);
     } else {
-      x = x + dt * velocity(ctx, state, x, time);
+      x = x + dt * velocity(ctx, cached, x, time);
     }
     t += dt;
   }

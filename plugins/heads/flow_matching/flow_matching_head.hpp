@@ -11,6 +11,7 @@
 
 #include "vtla/core/action_head.hpp"
 #include "vtla/core/plugin.hpp"
+#include "vtla/nn/attention_plan.hpp"
 #include "vtla/nn/gemma.hpp"
 #include "vtla/nn/layers.hpp"
 
@@ -40,9 +41,24 @@ class FlowMatchingHead : public ActionHead {
   // state_dim == 0).
   torch::Tensor velocity(const Context& ctx, const torch::Tensor& state, const torch::Tensor& x_t,
                          const torch::Tensor& t) const;
+  // What velocity() computes from the context and the state alone, made once for all flow steps:
+  // the state token, the suffix positions' RoPE table, the suffix mask and the time frequencies.
+  struct SuffixPlan {
+    int64_t batch = 0;
+    torch::Tensor state_token;  // [B,1,W] (undefined when state_dim == 0)
+    nn::RopeTable rope;
+    nn::AttentionMask mask;
+    torch::Tensor time_freq;    // [W/2] float64: 2 pi / period
+  };
+  // Checks the context and the state (finite) and makes the plan.
+  SuffixPlan plan(const Context& ctx, const torch::Tensor& state) const;
+  // velocity() with a plan made from this context's layout and this state.
+  torch::Tensor velocity(const Context& ctx, const SuffixPlan& plan, const torch::Tensor& x_t,
+                         const torch::Tensor& t) const;
   // Sinusoidal time embedding [B,width]: [sin(2 pi t / period), cos(2 pi t / period)] with
   // period = min_period * (max_period / min_period)^linspace(0, 1, width / 2).
   torch::Tensor time_embedding(const torch::Tensor& t) const;
+  torch::Tensor time_frequencies(torch::Device device) const;  // 2 pi / period [W/2], float64
   // The suffix's ar marks [S]: state 1 (when state_dim > 0), first action 1, other actions 0.
   torch::Tensor suffix_ar() const;
   // What each suffix query may see, [B,S,N+S] over keys [prefix ++ suffix], by the pi0 rule on the

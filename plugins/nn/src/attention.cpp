@@ -4,42 +4,64 @@
 
 #include "vtla/core/error.hpp"
 #include "vtla/core/types.hpp"
+#include "vtla/nn/attention_plan.hpp"
 
 namespace vtla::nn {
 
-torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
-                        const torch::Tensor& mask, double scale) {
+namespace {
+// Checks q [B,H,Nq,D] against k/v [B,Hkv,Nk,D]; returns the query heads per key head.
+int64_t query_groups(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v) {
   if (q.dim() != 4 || k.dim() != 4 || v.dim() != 4)
     throw Error("attention", "q, k, v must be [B,H,N,D]; got " + shape_string(shape_of(q)) + ", " +
                                  shape_string(shape_of(k)) + ", " + shape_string(shape_of(v)));
-  const int64_t B = q.size(0), H = q.size(1), Nq = q.size(2), D = q.size(3);
-  const int64_t Hkv = k.size(1), Nk = k.size(2);
-  if (Hkv == 0 || H % Hkv != 0 || k.size(3) != D || v.sizes() != k.sizes() || k.size(0) != B)
+  const int64_t H = q.size(1), Hkv = k.size(1);
+  if (Hkv == 0 || H % Hkv != 0 || k.size(3) != q.size(3) || v.sizes() != k.sizes() || k.size(0) != q.size(0))
     throw Error("attention", "incompatible q " + shape_string(shape_of(q)) + " and k/v " + shape_string(shape_of(k)) +
                                  "/" + shape_string(shape_of(v)));
-  const int64_t G = H / Hkv;
-  // [B,Hkv,G,Nq,D] x [B,Hkv,1,D,Nk] -> [B,Hkv,G,Nq,Nk]
-  torch::Tensor qf = q.to(torch::kFloat32).reshape({B, Hkv, G, Nq, D});
-  torch::Tensor kf = k.to(torch::kFloat32).unsqueeze(2);
-  torch::Tensor scores = torch::matmul(qf, kf.transpose(-1, -2)) * scale;
-  if (mask.defined()) {
-    torch::Tensor m = mask.dim() == 3 ? mask.unsqueeze(1) : mask;  // [B,1|H,Nq,Nk]
-    if (m.size(-2) != Nq || m.size(-1) != Nk)
-      throw Error("attention", "mask " + shape_string(shape_of(mask)) + " does not match " + std::to_string(Nq) +
-                                   " queries x " + std::to_string(Nk) + " keys");
-    m = m.size(1) == 1 ? m.unsqueeze(1) : m.reshape({B, Hkv, G, Nq, Nk});  // [B,1|Hkv,1|G,Nq,Nk]
-    scores = scores.masked_fill(m.logical_not(), -1e30);
-    torch::Tensor probs = torch::softmax(scores, -1);
-    // Rows with no visible key: softmax of all -1e30 is uniform; make them exactly zero instead.
-    probs = probs * m.any(-1, /*keepdim=*/true).to(probs.scalar_type());
-    torch::Tensor out = torch::matmul(probs, v.to(torch::kFloat32).unsqueeze(2));
-    return out.reshape({B, H, Nq, D}).to(q.scalar_type());
-  }
-  torch::Tensor probs = torch::softmax(scores, -1);
-  torch::Tensor out = torch::matmul(probs, v.to(torch::kFloat32).unsqueeze(2));
-  return out.reshape({B, H, Nq, D}).to(q.scalar_type());
+  return H / Hkv;
 }
 
+// [B,Hkv,G,Nq,D] x [B,Hkv,1,D,Nk] -> scaled scores [B,Hkv,G,Nq,Nk] in float32.
+torch::Tensor scores_of(const torch::Tensor& q, const torch::Tensor& k, int64_t G, double scale) {
+  torch::Tensor qf = q.to(torch::kFloat32).reshape({q.size(0), k.size(1), G, q.size(2), q.size(3)});
+  torch::Tensor kf = k.to(torch::kFloat32).unsqueeze(2);
+  return torch::matmul(qf, kf.transpose(-1, -2)).mul_(scale);
+}
+
+torch::Tensor weighted(const torch::Tensor& probs, const torch::Tensor& q, const torch::Tensor& v) {
+  torch::Tensor out = torch::matmul(probs, v.to(torch::kFloat32).unsqueeze(2));
+  return out.reshape({q.size(0), q.size(1), q.size(2), q.size(3)}).to(q.scalar_type());
+}
+}  // namespace
+
+torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
+                        const AttentionMask& mask, double scale) {
+  const int64_t G = query_groups(q, k, v);
+  if (mask.queries != q.size(2) || mask.keys != k.size(2))
+    throw Error("attention", "mask of " + std::to_string(mask.queries) + " queries x " + std::to_string(mask.keys) +
+                                 " keys does not match " + std::to_string(q.size(2)) + " queries x " +
+                                 std::to_string(k.size(2)) + " keys");
+  torch::Tensor probs = torch::softmax(scores_of(q, k, G, scale).masked_fill_(mask.hidden, -1e30), -1);
+  // Rows with no visible key: softmax of all -1e30 is uniform; make them exactly zero instead.
+  if (!mask.every_query_sees_a_key) probs = probs * mask.any_visible;  // not in place: softmax's backward reads probs
+  return weighted(probs, q, v);
+}
+
+torch::Tensor attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v,
+                        const torch::Tensor& mask, double scale) {
+  const int64_t G = query_groups(q, k, v);
+  if (!mask.defined()) return weighted(torch::softmax(scores_of(q, k, G, scale), -1), q, v);
+  const int64_t Nq = q.size(2), Nk = k.size(2);
+  if (mask.size(-2) != Nq || mask.size(-1) != Nk)
+    throw Error("attention", "mask " + shape_string(shape_of(mask)) + " does not match " + std::to_string(Nq) +
+                                 " queries x " + std::to_string(Nk) + " keys");
+  if (mask.dim() == 3 || mask.size(1) == 1) return attention(q, k, v, AttentionMask::make(mask), scale);
+  // A mask per query head [B,H,Nq,Nk].
+  torch::Tensor m = mask.reshape({q.size(0), k.size(1), G, Nq, Nk});
+  torch::Tensor probs = torch::softmax(scores_of(q, k, G, scale).masked_fill_(m.logical_not(), -1e30), -1);
+  probs = probs * m.any(-1, /*keepdim=*/true).to(probs.scalar_type());
+  return weighted(probs, q, v);
+}
 torch::Tensor block_mask(const torch::Tensor& q_cum, const torch::Tensor& q_valid, const torch::Tensor& k_cum,
                          const torch::Tensor& k_valid) {
   torch::Tensor qc = q_cum.dim() == 1 ? q_cum.unsqueeze(0) : q_cum;  // [1|B,Nq]
@@ -58,17 +80,7 @@ torch::Tensor positions_from_valid(const torch::Tensor& valid) {
 }
 
 torch::Tensor rope(const torch::Tensor& x, const torch::Tensor& positions, double max_wavelength) {
-  const int64_t D = x.size(-1);
-  if (D % 2 != 0) throw Error("rope", "head dim must be even, got " + std::to_string(D));
-  const int64_t half = D / 2;
-  torch::Tensor exponents = torch::arange(half, torch::TensorOptions().dtype(torch::kFloat32).device(x.device())) * (2.0 / D);
-  torch::Tensor timescale = torch::pow(max_wavelength, exponents);                        // [D/2]
-  torch::Tensor radians = positions.to(torch::kFloat32).unsqueeze(-1) / timescale;        // [B,N,D/2]
-  radians = radians.unsqueeze(1);                                                         // [B,1,N,D/2]
-  torch::Tensor sin = torch::sin(radians), cos = torch::cos(radians);
-  torch::Tensor xf = x.to(torch::kFloat32);
-  torch::Tensor x1 = xf.narrow(-1, 0, half), x2 = xf.narrow(-1, half, half);
-  return torch::cat({x1 * cos - x2 * sin, x2 * cos + x1 * sin}, -1).to(x.scalar_type());
+  return RopeTable::make(positions, x.size(-1), max_wavelength, x.device()).apply(x);
 }
 
 }  // namespace vtla::nn

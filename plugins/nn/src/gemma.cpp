@@ -56,13 +56,18 @@ torch::Tensor split_heads(const torch::Tensor& x, int64_t heads, int64_t head_di
 }  // namespace
 
 GemmaQKV GemmaLayer::project(const torch::Tensor& x, const torch::Tensor& positions, bool with_query) const {
+  return project(x, rope_table(positions), with_query);
+}
+
+RopeTable GemmaLayer::rope_table(const torch::Tensor& positions) const {
+  return RopeTable::make(positions, sizes.head_dim, sizes.rope_max_wavelength, positions.device());
+}
+
+GemmaQKV GemmaLayer::project(const torch::Tensor& x, const RopeTable& rope, bool with_query) const {
   const torch::Tensor h = input_layernorm->forward(x);
   GemmaQKV out;
-  if (with_query)
-    out.q = rope(split_heads(self_attn->q_proj->forward(h), sizes.heads, sizes.head_dim), positions,
-                 sizes.rope_max_wavelength);
-  out.k = rope(split_heads(self_attn->k_proj->forward(h), sizes.kv_heads, sizes.head_dim), positions,
-               sizes.rope_max_wavelength);
+  if (with_query) out.q = rope.apply(split_heads(self_attn->q_proj->forward(h), sizes.heads, sizes.head_dim));
+  out.k = rope.apply(split_heads(self_attn->k_proj->forward(h), sizes.kv_heads, sizes.head_dim));
   out.v = split_heads(self_attn->v_proj->forward(h), sizes.kv_heads, sizes.head_dim);
   return out;
 }

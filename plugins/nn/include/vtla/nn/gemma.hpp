@@ -14,6 +14,7 @@
 #include <torch/nn/module.h>
 #include <torch/types.h>
 
+#include "vtla/nn/attention_plan.hpp"
 #include "vtla/nn/layers.hpp"
 #include "vtla/nn/param_factory.hpp"
 
@@ -56,6 +57,10 @@ class GemmaLayer : public torch::nn::Module {
   // x [B,N,W], positions [B,N] (int). Without `with_query` q stays undefined (the backbone's last
   // layer only contributes keys and values).
   GemmaQKV project(const torch::Tensor& x, const torch::Tensor& positions, bool with_query = true) const;
+  // The same with the positions' RoPE table made once (nn::RopeTable::make(positions, head_dim, ...)).
+  GemmaQKV project(const torch::Tensor& x, const RopeTable& rope, bool with_query = true) const;
+  // The RoPE table project() uses for positions [B,N].
+  RopeTable rope_table(const torch::Tensor& positions) const;
   // Residual update from the attended values [B,H,N,hd] of this block's queries.
   torch::Tensor finish(const torch::Tensor& x, const torch::Tensor& attended) const;
   // Softmax scale of the queries: head_dim^-0.5.
