@@ -130,8 +130,10 @@ void BM_Sgemm(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Act)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_ActNoCache)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Encoder)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Sgemm)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+// CPU time is the process's (all threads), as the twin's time.process_time(): on this shared machine
+// wall time mostly measures the other jobs, and the GFLOPS counters are rates over CPU time.
+BENCHMARK(BM_Act)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_ActNoCache)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Encoder)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
+BENCHMARK(BM_Sgemm)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
 BENCHMARK_MAIN();

@@ -29,16 +29,19 @@ ctx = cpp["context"]
 print(f"machine: {ctx.get('num_cpus')} CPUs @ {ctx.get('mhz_per_cpu')} MHz, torch threads "
       f"{ctx.get('torch_intra_op_threads')}, BLAS {ctx.get('blas')}, python threads {py['py_threads']}")
 act, nc = med["BM_Act"]["real_time"], med["BM_ActNoCache"]["real_time"]
+act_c, nc_c = med["BM_Act"]["cpu_time"], med["BM_ActNoCache"]["cpu_time"]
 pa, pnc = float(py["py_act_ms"]), float(py["py_act_nocache_ms"])
-enc, sgemm = med["BM_Encoder"]["GFLOPS"], med["BM_Sgemm"]["GFLOPS"]  # counters are GFLOP/s already
+pa_c, pnc_c = float(py["py_act_cpu_ms"]), float(py["py_act_nocache_cpu_ms"])
+enc, sgemm = med["BM_Encoder"]["GFLOPS"], med["BM_Sgemm"]["GFLOPS"]  # GFLOP per CPU second already
 print()
-print("| measure | C++ (median) | PyTorch twin (median) | C++ / Python |")
-print("|---|---|---|---|")
-print(f"| act(), KV cache, 10 steps | {act:.2f} ms | {pa:.2f} ms | {act / pa:.2f} |")
-print(f"| act(), no cache, 10 steps | {nc:.2f} ms | {pnc:.2f} ms | {nc / pnc:.2f} |")
-print(f"| KV-cache speedup (no-cache / cache) | {nc / act:.2f}x | {pnc / pa:.2f}x | |")
-print(f"| ViT-B/16 224px encoder | {enc:.1f} GFLOPS ({med['BM_Encoder']['real_time']:.1f} ms) | | |")
-print(f"| SGEMM 197x768x3072 | {sgemm:.1f} GFLOPS | | |")
+print("| measure | C++ wall | Python wall | C++ CPU | Python CPU | C++ / Python (CPU) |")
+print("|---|---|---|---|---|---|")
+print(f"| act(), KV cache, 10 steps | {act:.2f} ms | {pa:.2f} ms | {act_c:.2f} ms | {pa_c:.2f} ms | {act_c / pa_c:.2f} |")
+print(f"| act(), no cache, 10 steps | {nc:.2f} ms | {pnc:.2f} ms | {nc_c:.2f} ms | {pnc_c:.2f} ms | {nc_c / pnc_c:.2f} |")
+print(f"| no-cache / cache | {nc / act:.2f}x | {pnc / pa:.2f}x | {nc_c / act_c:.2f}x | {pnc_c / pa_c:.2f}x | |")
+print(f"| ViT-B/16 224px encoder (C++) | {med['BM_Encoder']['real_time']:.1f} ms | | {enc:.1f} GFLOPS | | |")
+print(f"| SGEMM 197x768x3072 (C++) | {med['BM_Sgemm']['real_time']:.2f} ms | | {sgemm:.1f} GFLOPS | | |")
 print()
-print(f"act_ratio={act / pa:.3f} kv_speedup={nc / act:.3f} encoder_sgemm={enc / sgemm:.3f}")
+# Medians of process CPU time (the machine is shared: wall time includes waiting for the cores).
+print(f"act_ratio={act_c / pa_c:.3f} kv_speedup={nc_c / act_c:.3f} encoder_sgemm={enc / sgemm:.3f}")
 PY

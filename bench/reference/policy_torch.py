@@ -20,7 +20,8 @@ Not timed: the tactile rendering (the C++ act renders taxels into tactile images
 those images from prepared/tactile/*), the state normalisation (prepared/state) and the end-effector
 decode of the chunk. Timed: image conversion, tokenization + embedding, the ViTs, prefix, 10 steps.
 
-Prints the max abs error against example_actions, then `py_act_ms=` / `py_act_nocache_ms=` medians.
+Prints the max abs error against example_actions, then the medians of wall time (`py_act_ms=`,
+`py_act_nocache_ms=`) and of process CPU time (`py_act_cpu_ms=`, `py_act_nocache_cpu_ms=`).
 """
 import argparse
 import json
@@ -241,14 +242,16 @@ def attend(q, k, v, mask, groups):
 
 
 def median_ms(fn, runs, warmup):
+    """Medians (ms) of wall time and of process CPU time (all threads) over `runs` calls."""
     for _ in range(warmup):
         fn()
-    times = []
+    wall, cpu = [], []
     for _ in range(runs):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
-        times.append((time.perf_counter() - t0) * 1e3)
-    return statistics.median(times)
+        wall.append((time.perf_counter() - t0) * 1e3)
+        cpu.append((time.process_time() - c0) * 1e3)
+    return statistics.median(wall), statistics.median(cpu)
 
 
 def main():
@@ -275,7 +278,8 @@ def main():
         print(f"py_max_abs_err={err:.3e} py_nocache_max_abs_err={err_nc:.3e} (tolerance 1e-4)")
         t_act = median_ms(lambda: policy.act(obs, prompts, state), args.runs, args.warmup)
         t_nc = median_ms(lambda: policy.act_nocache(obs, prompts, state), args.runs, args.warmup)
-    print(f"py_threads={torch.get_num_threads()} py_act_ms={t_act:.3f} py_act_nocache_ms={t_nc:.3f}")
+    print(f"py_threads={torch.get_num_threads()} py_act_ms={t_act[0]:.3f} py_act_nocache_ms={t_nc[0]:.3f} "
+          f"py_act_cpu_ms={t_act[1]:.3f} py_act_nocache_cpu_ms={t_nc[1]:.3f}")
     sys.exit(0 if max(err, err_nc) <= 1e-4 else 1)
 
 
