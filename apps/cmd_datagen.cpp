@@ -1,47 +1,18 @@
 // vtla datagen <dataset>: synthetic datasets from the simulator. Each dataset is one verb added by
-// its own function below (objtac now; the manipulation benchmark's demos beside it later).
-#include <unistd.h>
-
+// its own function (objtac below; the benchmark's demos in cmd_datagen_demos.cpp).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
+#include "progress_bar.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/objtac_synth.hpp"
 
 namespace vtla::cli {
 
 namespace {
-
-// A one-line progress bar on stderr: redrawn in place on a terminal, one line per tenth otherwise.
-class ProgressBar {
- public:
-  explicit ProgressBar(std::string unit) : unit_(std::move(unit)), tty_(isatty(STDERR_FILENO) != 0), t0_(clock::now()) {}
-  void update(size_t done, size_t total, const std::string& what) {
-    const double s = std::chrono::duration<double>(clock::now() - t0_).count();
-    const bool last = done >= total;
-    if (!tty_ && !last && done * 10 / std::max<size_t>(total, 1) == shown_) return;
-    shown_ = done * 10 / std::max<size_t>(total, 1);
-    const double rate = s > 0 ? static_cast<double>(done) / s : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
-    const int width = 30, fill = total ? static_cast<int>(width * done / total) : width;
-    std::string bar(static_cast<size_t>(fill), '=');
-    bar.resize(width, ' ');
-    char line[256];
-    std::snprintf(line, sizeof line, "[%s] %zu/%zu %s  %.2f %s/s  ETA %d:%02d  %s", bar.c_str(), done, total, unit_.c_str(),
-                  rate, unit_.c_str(), static_cast<int>(eta) / 60, static_cast<int>(eta) % 60, what.c_str());
-    std::cerr << (tty_ ? "\r\033[K" : "") << line << (tty_ && !last ? "" : "\n") << std::flush;
-  }
-
- private:
-  using clock = std::chrono::steady_clock;
-  std::string unit_;
-  bool tty_;
-  clock::time_point t0_;
-  size_t shown_ = 0;
-};
 
 struct ObjTacArgs {
   std::string out, objects, layout;
@@ -104,6 +75,7 @@ void add_datagen_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("datagen", "Synthetic datasets from the MuJoCo simulator");
   cmd->require_subcommand(1);
   add_objtac(*cmd);
+  add_datagen_demos(*cmd);
 }
 
 }  // namespace vtla::cli

@@ -8,3 +8,8 @@ vtla_add_test(test_sim SOURCES test_scene.cpp test_taxels.cpp test_render.cpp te
 # `vtla datagen objtac --scale 0.02` end to end (read back, synchronised, linear probe).
 vtla_add_test(test_sim_objtac SOURCES test_sim_objtac.cpp LINK vtla::vtla)
 add_dependencies(test_sim_objtac vtla_cli)
+
+# The manipulation benchmark: pick_place_gripper's config and errors, a scripted-expert episode
+# that succeeds for a fixed seed, and `vtla datagen demos --n 2` read back by the episode reader.
+vtla_add_test(test_sim_bench SOURCES test_sim_bench.cpp LINK vtla::vtla)
+add_dependencies(test_sim_bench vtla_cli vtla_plugin_parallel_gripper)
