@@ -36,6 +36,7 @@ struct VTLA_API EpisodeMetrics {
   double gripper_smoothness = 0.0;
   double max_gripper_width = 0.0;  // largest measured opening [m]
   std::string failure;             // why it failed ("" on success): timeout, diverged: ..., ...
+  int retries = 0;                 // grasp retries (scripted expert; 0 for other policies)
 };
 
 // Fills the trajectory-derived fields (smoothness, max width); the caller sets the rest.
@@ -50,7 +51,7 @@ struct VTLA_API MeanCi {
 VTLA_API MeanCi mean_ci(const std::vector<double>& values);
 
 // metrics.csv: the header `episode,object,success,completion_steps,eef_smoothness,
-// gripper_smoothness,max_gripper_width,failure`, one row per episode.
+// gripper_smoothness,max_gripper_width,failure,retries`, one row per episode.
 VTLA_API std::string metrics_csv(const std::vector<EpisodeMetrics>& rows);
 // summary.md: one table row per object (in first-seen order) and an "all" row, each metric as
 // mean ± 95% CI half-width; success rate in percent.

@@ -49,7 +49,8 @@ MeanCi mean_ci(const std::vector<double>& v) {
   MeanCi r;
   r.n = static_cast<int>(v.size());
   if (v.empty()) return r;
-  for (double x : v) r.mean += x / static_cast<double>(v.size());
+  for (double x : v) r.mean += x;
+  r.mean /= static_cast<double>(v.size());  // sum then divide: n equal values give exactly that value
   if (v.size() < 2) return r;
   double ss = 0.0;
   for (double x : v) ss += (x - r.mean) * (x - r.mean);
@@ -81,11 +82,11 @@ std::string cell(const MeanCi& c, double scale, int prec) {
 
 std::string metrics_csv(const std::vector<EpisodeMetrics>& rows) {
   std::ostringstream o;
-  o << "episode,object,success,completion_steps,eef_smoothness,gripper_smoothness,max_gripper_width,failure\n";
+  o << "episode,object,success,completion_steps,eef_smoothness,gripper_smoothness,max_gripper_width,failure,retries\n";
   for (const auto& r : rows)
     o << r.episode << ',' << csv_field(r.object) << ',' << (r.success ? 1 : 0) << ',' << r.completion_steps << ','
       << num(r.eef_smoothness) << ',' << num(r.gripper_smoothness) << ',' << num(r.max_gripper_width) << ','
-      << csv_field(r.failure) << '\n';
+      << csv_field(r.failure) << ',' << r.retries << '\n';
   return o.str();
 }
 
@@ -102,21 +103,23 @@ std::string summary_markdown(const std::vector<EpisodeMetrics>& rows, const std:
   o << "# " << title << "\n\n"
     << "Mean ± 95% CI half-width (1.96 s/sqrt(n)). SR: success rate; CT: completion steps of successful "
        "episodes (30 Hz); eef: end-effector smoothness [m/s^2]; grip: gripper smoothness [mm/step]; "
-       "width: max gripper width [mm].\n\n"
-    << "| object | n | SR [%] | CT [steps] | eef smoothness | gripper smoothness | max width |\n"
-    << "|---|---|---|---|---|---|---|\n";
+       "width: max gripper width [mm]; retries: grasp retries per episode.\n\n"
+    << "| object | n | SR [%] | CT [steps] | eef smoothness | gripper smoothness | max width | retries |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& name, const std::vector<const EpisodeMetrics*>& rs) {
-    std::vector<double> sr, ct, eef, gs, mw;
+    std::vector<double> sr, ct, eef, gs, mw, rt;
     for (const auto* r : rs) {
       sr.push_back(r->success ? 1.0 : 0.0);
       if (r->success) ct.push_back(r->completion_steps);
       eef.push_back(r->eef_smoothness);
       gs.push_back(r->gripper_smoothness);
       mw.push_back(r->max_gripper_width);
+      rt.push_back(r->retries);
     }
     o << "| " << name << " | " << rs.size() << " | " << cell(mean_ci(sr), 100.0, 3) << " | "
       << (ct.empty() ? std::string("-") : cell(mean_ci(ct), 1.0, 4)) << " | " << cell(mean_ci(eef), 1.0, 3) << " | "
-      << cell(mean_ci(gs), 1000.0, 3) << " | " << cell(mean_ci(mw), 1000.0, 3) << " |\n";
+      << cell(mean_ci(gs), 1000.0, 3) << " | " << cell(mean_ci(mw), 1000.0, 3) << " | " << cell(mean_ci(rt), 1.0, 3)
+      << " |\n";
   };
   for (const auto& name : order) row(name, by[name]);
   row("**all**", all);

@@ -57,6 +57,7 @@ EpisodeMetrics run_expert_episode(PickPlaceEnv& env, const std::string& object, 
     traj.gripper_action.push_back(a[a.size() - 1]);
     traj.gripper_width.push_back(env.gripper_width());
   }
+  m.retries = expert.retries();
   m.success = env.success();
   m.completion_steps = env.success() ? env.success_step() : env.steps();
   m.failure = env.success() ? "" : (env.failure().empty() ? "timeout after " + std::to_string(env.steps()) + " steps" : env.failure());

@@ -65,6 +65,9 @@ TEST(BenchMetrics, MeanAndConfidenceInterval) {
   EXPECT_DOUBLE_EQ(c.mean, 0.5);
   EXPECT_NEAR(c.half_width, 1.96 * std::sqrt(1.0 / 3.0) / 2.0, 1e-12);
   EXPECT_EQ(mean_ci({3.0}).half_width, 0.0);
+  const MeanCi ones = mean_ci(std::vector<double>(9, 1.0));  // a constant sample has no spread
+  EXPECT_EQ(ones.mean, 1.0);
+  EXPECT_EQ(ones.half_width, 0.0);
   EXPECT_EQ(mean_ci({}).n, 0);
 }
 
@@ -78,9 +81,9 @@ TEST(BenchMetrics, CsvAndSummary) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_EQ(header, "episode,object,success,completion_steps,eef_smoothness,gripper_smoothness,max_gripper_width,failure");
-  EXPECT_EQ(first, "0,can,1,300,0.5,0.002,0.085,");
-  EXPECT_NE(csv.find("1,gum_tin,0,1500,0.7,0.003,0.085,timeout after 1500 steps"), std::string::npos);
+  EXPECT_EQ(header, "episode,object,success,completion_steps,eef_smoothness,gripper_smoothness,max_gripper_width,failure,retries");
+  EXPECT_EQ(first, "0,can,1,300,0.5,0.002,0.085,,0");
+  EXPECT_NE(csv.find("1,gum_tin,0,1500,0.7,0.003,0.085,timeout after 1500 steps,0"), std::string::npos);
   const std::string md = summary_markdown(rows, "t");
   EXPECT_NE(md.find("| can | 2 | 100 ± 0 | 320 ± 39.2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| gum_tin | 1 | 0 ± 0 | - |"), std::string::npos) << md;
