@@ -27,13 +27,7 @@ class PrefixTransformer : public vtla::Fusion {
  public:
   explicit PrefixTransformer(const vtla::PluginArgs& args) : vtla::Fusion(kType) {
     const vtla::ConfigNode& c = args.config;
-    sizes_.width = c.at("width").as_int();
-    sizes_.mlp_dim = c.at("mlp_dim").as_int();
-    sizes_.heads = c.at("heads").as_int();
-    sizes_.kv_heads = c.at("kv_heads").as_int();
-    sizes_.head_dim = c.at("head_dim").as_int();
-    sizes_.rms_eps = c.at("rms_eps").as_float();
-    sizes_.rope_max_wavelength = c.at("rope_max_wavelength").as_float();
+    sizes_ = vtla::nn::GemmaSizes::from_config(c);
     const int64_t depth = c.at("depth").as_int();
     vtla::nn::ParamFactory pf(args.build);
     try {

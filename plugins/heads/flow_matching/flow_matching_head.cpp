@@ -29,13 +29,7 @@ FlowMatchingHead::FlowMatchingHead(const PluginArgs& args) : ActionHead(kType) {
   max_period_ = c.at("max_period").as_float();
   beta_a_ = c.at("time_beta_a").as_float();
   beta_b_ = c.at("time_beta_b").as_float();
-  sizes_.width = c.at("width").as_int();
-  sizes_.mlp_dim = c.at("mlp_dim").as_int();
-  sizes_.heads = c.at("heads").as_int();
-  sizes_.kv_heads = c.at("kv_heads").as_int();
-  sizes_.head_dim = c.at("head_dim").as_int();
-  sizes_.rms_eps = c.at("rms_eps").as_float();
-  sizes_.rope_max_wavelength = c.at("rope_max_wavelength").as_float();
+  sizes_ = nn::GemmaSizes::from_config(c);
   if (sizes_.width % 2 != 0)
     throw Error(kType, "width must be even (sin/cos time embedding), got " + num(sizes_.width));
   if (beta_a_ <= 0 || beta_b_ <= 0)

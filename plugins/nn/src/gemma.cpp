@@ -10,6 +10,18 @@
 
 namespace vtla::nn {
 
+GemmaSizes GemmaSizes::from_config(const ConfigNode& c) {
+  GemmaSizes s;
+  s.width = c.at("width").as_int();
+  s.mlp_dim = c.at("mlp_dim").as_int();
+  s.heads = c.at("heads").as_int();
+  s.kv_heads = c.at("kv_heads").as_int();
+  s.head_dim = c.at("head_dim").as_int();
+  s.rms_eps = c.at("rms_eps").as_float();
+  s.rope_max_wavelength = c.at("rope_max_wavelength").as_float();
+  return s;
+}
+
 int64_t GemmaSizes::layer_parameter_count() const {
   const int64_t q = heads * head_dim, kv = kv_heads * head_dim;
   return 2 * width + width * q + 2 * width * kv + q * width + 3 * width * mlp_dim;

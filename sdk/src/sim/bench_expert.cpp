@@ -8,12 +8,16 @@
 #include <cmath>
 #include <random>
 
+#include "bench_geometry.hpp"
 #include "vtla/bench.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::bench {
 
 namespace {
+
+using detail::tool_down;
+using detail::uniform;
 
 enum class Phase { Approach, Descend, Close, Lift, Transport, Lower, Release, Retreat, Hold, Reopen };
 
@@ -33,17 +37,7 @@ const char* phase_name(Phase p) {
   return "?";
 }
 
-double uniform(std::mt19937_64& r, double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(r() >> 11) * (1.0 / 9007199254740992.0);
-}
 
-Eigen::Matrix3d tool_down(double phi) {
-  Eigen::Matrix3d R;
-  R.col(1) = Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0);
-  R.col(2) = Eigen::Vector3d(0.0, 0.0, -1.0);
-  R.col(0) = R.col(1).cross(R.col(2));
-  return R;
-}
 
 // The gripper yaw that closes across the object's narrow horizontal side, folded into
 // (-pi/2, pi/2] (the gripper is symmetric under a half turn).

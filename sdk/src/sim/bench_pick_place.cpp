@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "bench_geometry.hpp"
 #include "vtla/bench.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/sim.hpp"
@@ -15,23 +16,15 @@ namespace vtla::bench {
 
 namespace {
 
+using detail::tool_down;
+using detail::uniform;
+
 constexpr double kPlateHalfHeight = 0.006;
 
-double uniform(std::mt19937_64& r, double lo, double hi) {
-  return lo + (hi - lo) * static_cast<double>(r() >> 11) * (1.0 / 9007199254740992.0);
-}
 
 // The arm's position-actuator gains: shoulder and elbow joints get arm_kp, the wrists wrist_kp.
 bool is_wrist(const std::string& joint) { return joint.rfind("wrist", 0) == 0; }
 
-// The tool pointing straight down with the fingers opening along (cos phi, sin phi, 0).
-Eigen::Matrix3d tool_down(double phi) {
-  Eigen::Matrix3d R;
-  R.col(1) = Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0);
-  R.col(2) = Eigen::Vector3d(0.0, 0.0, -1.0);
-  R.col(0) = R.col(1).cross(R.col(2));
-  return R;
-}
 
 }  // namespace
 

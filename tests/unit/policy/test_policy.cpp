@@ -5,7 +5,9 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include <chrono>
 #include <filesystem>
+#include <iostream>
 
 #include "error_of.hpp"
 #include "vtla/composition.hpp"
@@ -85,6 +87,7 @@ TEST(Policy, SameSeedSameChunkAndCacheEqualsRecompute) {
 TEST(Policy, GradientsCrossPluginsAndAdamWHalvesTheLoss) {
   for (const auto& name : kVariants) {
     SCOPED_TRACE(name);
+    const auto start = std::chrono::steady_clock::now();
     Policy p = random_policy(name, 1);
     p.train(true);
     Observation obs = p.example_observation(4, 2);
@@ -114,6 +117,8 @@ TEST(Policy, GradientsCrossPluginsAndAdamWHalvesTheLoss) {
       opt.step();
     }
     EXPECT_LT(last, 0.5 * first) << "loss " << first << " -> " << last;
+    std::cout << "[ trained  ] " << name << ": loss " << first << " -> " << last << " in 100 AdamW steps, "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
   }
 }
 

@@ -14,6 +14,7 @@
 #include <torch/nn/module.h>
 #include <torch/types.h>
 
+#include "vtla/core/config.hpp"
 #include "vtla/nn/attention_plan.hpp"
 #include "vtla/nn/layers.hpp"
 #include "vtla/nn/param_factory.hpp"
@@ -30,6 +31,9 @@ struct GemmaSizes {
   double rope_max_wavelength = 10000.0;
   // Parameters of one layer: 2 norms + q, k, v, o + gate, up, down.
   int64_t layer_parameter_count() const;
+  // From a checked plugin block with the keys width, mlp_dim, heads, kv_heads, head_dim, rms_eps,
+  // rope_max_wavelength (the backbone's and the action expert's schemas share them).
+  static GemmaSizes from_config(const ConfigNode& block);
 };
 
 class GemmaAttentionWeights : public torch::nn::Module {
