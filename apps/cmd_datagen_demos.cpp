@@ -34,7 +34,7 @@ void demos(const DemoArgs& a) {
     }
   }
   const int n = a.n > 0 ? a.n : 40 * static_cast<int>(chosen.size());  // the paper's 40 per object
-  bench::PickPlaceEnv env(task, bench::make_effector(task, default_registry()), !a.no_render);
+  const auto env = bench::make_env(task, bench::make_effector(task, default_registry()), !a.no_render);
   EpisodeWriter writer(a.out, {"mujoco 2.2 " + task.name + " (scripted expert)", 0});
   // Failed demonstrations are not kept: plan up to 3n episodes and stop at n successes.
   const std::vector<bench::EpisodePlan> plan = bench::plan_episodes(task, chosen, 3 * n, a.seed);
@@ -46,7 +46,7 @@ void demos(const DemoArgs& a) {
     ++tried;
     Episode ep;
     try {
-      const bench::EpisodeMetrics m = bench::run_expert_episode(env, p.object, p.seed, p.cell, {true, p.seed, 3}, &ep);
+      const bench::EpisodeMetrics m = bench::run_expert_episode(*env, p.object, p.seed, p.cell, {true, p.seed, 3}, &ep);
       if (m.success) {
         writer.append(ep);
         ++kept;

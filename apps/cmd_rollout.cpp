@@ -45,14 +45,14 @@ void rollout(const RolloutArgs& a) {
     for (const auto& o : split(a.objects)) objects.push_back(task.object(o).name);
   }
   std::filesystem::create_directories(a.out);
-  bench::PickPlaceEnv env(task, bench::make_effector(task, default_registry()), false);
+  const auto env = bench::make_env(task, bench::make_effector(task, default_registry()), false);
   const bool touch = a.touch == "on";
   std::vector<bench::EpisodeMetrics> rows;
   ProgressBar bar("episodes");
   for (const auto& p : bench::plan_episodes(task, objects, a.episodes, a.seed)) {
     bench::EpisodeMetrics m;
     try {
-      m = bench::run_expert_episode(env, p.object, p.seed, p.cell, {touch, p.seed, 3});
+      m = bench::run_expert_episode(*env, p.object, p.seed, p.cell, {touch, p.seed, 3});
     } catch (const std::exception& e) {
       m = bench::EpisodeMetrics{};
       m.object = p.object;

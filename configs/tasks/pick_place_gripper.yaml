@@ -3,6 +3,8 @@
 # Sizes are full extents in metres (cylinder: diameter, diameter, height); mass [kg] and friction
 # are drawn uniformly per episode from the ranges.
 task: pick_place_gripper
+kind: pick_place         # the environment (docs/sim.md): pick_place | pick_place_hand | peg_insertion
+tactile_group: gripper   # the episode file's tactile group
 robot: ../robots/ur5_gripper.urdf
 tactile_layout: ../sensors/paxini_gripper.yaml
 end_effector:

@@ -5,11 +5,11 @@
 // LibTorch in this header.
 //
 //   bench::TaskConfig task = bench::TaskConfig::load(bench::find_task("pick_place_gripper"));
-//   auto eef = bench::make_effector(task, registry);
-//   bench::PickPlaceEnv env(task, eef, /*render=*/true);
-//   env.reset("can", seed, cell);
-//   bench::ScriptedExpert expert(env, {true, seed});
-//   while (!env.done()) env.step(expert.act(env));
+//   auto env = bench::make_env(task, bench::make_effector(task, registry), /*render=*/true);
+//   auto expert = bench::make_expert({/*touch=*/true});
+//   bench::EpisodeMetrics m = bench::run_episode(*env, *expert, "can", seed, cell);
+//
+// The concrete environments and experts have their own headers (bench_pick_place.hpp, ...).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -38,17 +38,21 @@ namespace vtla::bench {
 struct VTLA_API ObjectSpec {
   std::string name;                        // id, e.g. "can"
   std::string label;                       // prompt text, e.g. "can"
-  std::string shape = "box";               // box | cylinder
+  std::string shape = "box";               // box | cylinder, or a kind's own shapes
   std::array<double, 3> size{0.05, 0.05, 0.1};  // full extents x, y, z [m] (cylinder: diameter, diameter, height)
   std::array<double, 2> mass{0.2, 0.3};    // kg
   std::array<double, 2> friction{0.5, 1.0};
   std::array<double, 4> rgba{0.7, 0.7, 0.7, 1.0};
   bool unseen = false;                     // held out of the demonstrations
+  ConfigNode node;                         // the object's entry, for keys only one kind reads
 };
 
 // A task file (configs/tasks/<name>.yaml; every key documented in docs/sim.md).
 struct VTLA_API TaskConfig {
   std::string name, source;
+  std::string kind = "pick_place";   // which environment: pick_place | pick_place_hand | peg_insertion
+  std::string tactile_group = "gripper";  // the episode file's tactile group for the layout's pads
+  ConfigNode root;                   // the whole file, for keys only one kind reads
   ConfigNode effector;               // the end_effector block (end_effector.parallel_gripper)
   std::string urdf;                  // resolved path
   std::string layout;                // resolved tactile layout path
@@ -68,6 +72,8 @@ struct VTLA_API TaskConfig {
   const ObjectSpec& object(const std::string& name) const;  // Error listing the names
   std::vector<std::string> object_names(bool unseen) const;
   int grid_cells() const { return grid_nx * grid_ny; }
+  // The table position of grid cell `cell` (mod grid_cells): x varies fastest.
+  std::array<double, 2> grid_xy(int cell) const;
 };
 
 // configs/tasks/<name>.yaml through the config search path (or `name` itself when it is a file).
@@ -84,85 +90,78 @@ struct VTLA_API TaskObservation {
   std::string prompt;
 };
 
-// pick_place_gripper: the UR5 + parallel gripper on a table, one object, a plate.
-class VTLA_API PickPlaceEnv {
+// A benchmark environment (docs/sim.md, "Benchmark tasks"): the robot, its effector and the
+// task's objects in MuJoCo, stepped at control rate with the effector's actions. Every task
+// implements it (pick_place_gripper, pick_place_soft, pick_place_hand, peg_insertion); policies,
+// experts, the episode runner and the rollout tools only see this interface.
+class VTLA_API TaskEnv {
  public:
-  PickPlaceEnv(const TaskConfig& task, std::shared_ptr<const EndEffector> effector, bool render);
-  ~PickPlaceEnv();
-  PickPlaceEnv(const PickPlaceEnv&) = delete;
-  PickPlaceEnv& operator=(const PickPlaceEnv&) = delete;
+  virtual ~TaskEnv();
+  // A new episode: the object at grid cell `cell` (mod grid_cells) with seeded variation; the arm
+  // at its home pose, the effector open.
+  virtual void reset(const std::string& object, uint64_t seed, int cell) = 0;
+  virtual TaskObservation observe() = 0;
+  // Executes one action (decoded by the effector from the current state, IK to joint targets)
+  // over `substeps` physics steps. A wrong action width is an Error naming both shapes. A diverged
+  // simulation (NaN, MuJoCo's bad-qacc reset) or a MuJoCo / decode error ends the episode with
+  // failure() set; it never throws for that.
+  virtual void step(const Eigen::VectorXd& action) = 0;
 
-  // A new episode: the object at grid cell `cell` (mod grid_cells) with a seeded yaw, mass and
-  // friction; the arm at its home pose, gripper open.
-  void reset(const std::string& object, uint64_t seed, int cell);
-  TaskObservation observe();
-  // Executes one 10-D action (decoded by the effector from the current state, IK to joint
-  // targets) over `substeps` physics steps. A diverged simulation (NaN, MuJoCo's bad-qacc reset)
-  // or a MuJoCo error ends the episode with failure() set; it never throws for that.
-  void step(const Eigen::VectorXd& action);
+  virtual bool done() const = 0;        // success, failure or max_steps reached
+  virtual bool success() const = 0;     // reached (and latched) at some step
+  virtual int steps() const = 0;        // control steps executed
+  virtual int success_step() const = 0; // the step count when success was first seen (0 before)
+  virtual const std::string& failure() const = 0;  // "" unless the episode diverged / errored
+  virtual std::string prompt() const = 0;
+  virtual const std::string& object_name() const = 0;
 
-  bool done() const;        // success, failure or max_steps reached
-  bool success() const;     // reached (and latched) at some step
-  int steps() const;        // control steps executed
-  int success_step() const; // the step count when success was first seen (0 before)
-  const std::string& failure() const;  // "" unless the episode diverged / errored
-  std::string prompt() const;
+  virtual RobotState robot_state() const = 0;
+  virtual Eigen::Isometry3d tcp_pose() const = 0;
+  // The effector's opening [m]: the parallel gripper's finger travel sum; a hand's thumb-to-
+  // fingertip span (docs/sim.md, "Metrics").
+  virtual double gripper_width() const = 0;
+  // Renders one of the task's cameras ("base", "wrist") at the task's image size; Error when the
+  // environment was built without rendering.
+  virtual std::vector<uint8_t> render(const std::string& camera) = 0;
 
-  // Measured robot state and poses (arm root frame = world here).
-  RobotState robot_state() const;
-  Eigen::Isometry3d tcp_pose() const;
-  double gripper_width() const;  // sum of finger travels [m]
-  // Privileged state for the scripted expert.
-  const ObjectSpec& object() const;
-  Eigen::Isometry3d object_pose() const;
-  double object_mass() const;
-  double object_friction() const;
-  std::array<double, 2> plate_xy() const;
-  double plate_top() const;
-  std::array<double, 2> pad_normal_forces() const;  // total compression per pad [N]
-  bool object_touches_pads() const;
-  bool object_on_plate() const;  // the placement part of success (resting on the plate)
-  // Every active contact as "body_a/body_b" (diagnostics: what is touching what).
-  std::vector<std::string> contact_pairs() const;
-
-  const TaskConfig& task() const;
-  const EndEffector& effector() const;
+  virtual const TaskConfig& task() const = 0;
+  virtual const EndEffector& effector() const = 0;
   double dt() const { return 1.0 / task().control_hz; }
+};
 
-  struct Impl;
+// The environment for a task's `kind` (pick_place, pick_place_hand, peg_insertion). Error naming
+// the task file for an unknown kind or an effector whose action space the task cannot use.
+VTLA_API std::unique_ptr<TaskEnv> make_env(const TaskConfig& task, std::shared_ptr<const EndEffector> effector,
+                                           bool render);
 
- private:
-  std::unique_ptr<Impl> impl_;
+// Anything that drives an environment one action at a time: the scripted experts, a learned
+// policy executing action chunks. reset() is called after every env.reset().
+class VTLA_API Controller {
+ public:
+  virtual ~Controller();
+  virtual void reset(TaskEnv& env, uint64_t seed) = 0;
+  virtual Eigen::VectorXd act(TaskEnv& env) = 0;
+  virtual int retries() const { return 0; }  // grasp / insertion retries so far (experts)
 };
 
 struct VTLA_API ExpertOptions {
-  bool touch = true;      // tactile grip regulation and grasp checks with retries
-  uint64_t seed = 0;      // natural variation (speeds, offsets, pauses)
+  bool touch = true;      // tactile/contact checks with retries
+  uint64_t seed = 0;      // natural variation (speeds, offsets, pauses); reset() sets it per episode
   int max_retries = 3;
 };
 
-// A scripted pick-and-place expert on privileged state (object pose, plate). With touch it closes
-// until both pads feel a target normal force (scaled by a seeded guess of the needed grip), checks
-// after lifting that both pads still press and the object rose with the gripper, and on a failed
-// grasp re-opens and retries (at most max_retries) with a 1.6x firmer grip. Without touch it
-// closes to a width from vision (the object's width minus a fixed squeeze) and never retries.
-class VTLA_API ScriptedExpert {
- public:
-  ScriptedExpert(const PickPlaceEnv& env, ExpertOptions options);
-  ~ScriptedExpert();
-  // The next 10-D action (effector encode_action of the expert's target from the measured state).
-  Eigen::VectorXd act(const PickPlaceEnv& env);
-  int retries() const;
-  std::string phase() const;
+// The task kind's scripted expert (privileged state, the policies' action space) as a
+// controller; reset() builds the episode's expert with the episode seed.
+VTLA_API std::unique_ptr<Controller> make_expert(ExpertOptions options);
 
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
-// One expert episode from reset to done. With `record`, every step's observation (images only
-// when the env renders) and action go into it (attrs filled: prompt, task, object, success, fps).
-VTLA_API EpisodeMetrics run_expert_episode(PickPlaceEnv& env, const std::string& object, uint64_t seed, int cell,
+// One episode from reset to done. With `record`, every step's observation (images only when the
+// env renders) and action go into it (attrs filled: prompt, task, object, success, fps); with
+// `on_step`, it is called after every executed step (video frames, plots).
+VTLA_API EpisodeMetrics run_episode(TaskEnv& env, Controller& controller, const std::string& object, uint64_t seed,
+                                    int cell, Episode* record = nullptr,
+                                    const std::function<void(TaskEnv&, const Eigen::VectorXd&)>& on_step = {});
+// The same with the task's scripted expert.
+VTLA_API EpisodeMetrics run_expert_episode(TaskEnv& env, const std::string& object, uint64_t seed, int cell,
                                            const ExpertOptions& expert, Episode* record = nullptr);
 
 // Episode i of a run: object objects[i % n], grid cell (i / n) % cells, seed derived from (seed, i).

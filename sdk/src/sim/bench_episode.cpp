@@ -1,4 +1,4 @@
-// One expert episode: reset, expert actions until done, the trajectory for the metrics, and
+// One episode: reset, the controller's actions until done, the trajectory for the metrics, and
 // (optionally) every step's observation and action recorded in the episode format.
 #include <cmath>
 
@@ -10,12 +10,12 @@ namespace vtla::bench {
 namespace {
 
 // Appends one observation/action pair to the episode's flat buffers.
-void record_step(Episode& ep, const TaskObservation& o, const Eigen::VectorXd& action) {
+void record_step(Episode& ep, const std::string& group, const TaskObservation& o, const Eigen::VectorXd& action) {
   if (!o.base_rgb.empty()) {
     ep.base_rgb.data.insert(ep.base_rgb.data.end(), o.base_rgb.begin(), o.base_rgb.end());
     ep.wrist_rgb.data.insert(ep.wrist_rgb.data.end(), o.wrist_rgb.begin(), o.wrist_rgb.end());
   }
-  FloatArray& t = ep.tactile["gripper"];
+  FloatArray& t = ep.tactile[group];
   for (const auto& pad : o.tactile.pads)
     for (const auto& f : pad) {
       t.data.push_back(static_cast<float>(f.fx));
@@ -28,22 +28,21 @@ void record_step(Episode& ep, const TaskObservation& o, const Eigen::VectorXd& a
 
 }  // namespace
 
-EpisodeMetrics run_expert_episode(PickPlaceEnv& env, const std::string& object, uint64_t seed, int cell,
-                                  const ExpertOptions& expert_options, Episode* record) {
+EpisodeMetrics run_episode(TaskEnv& env, Controller& controller, const std::string& object, uint64_t seed, int cell,
+                           Episode* record, const std::function<void(TaskEnv&, const Eigen::VectorXd&)>& on_step) {
   EpisodeMetrics m;
   m.object = object;
   Trajectory traj;
-  traj.dt = 1.0 / env.task().control_hz;
+  traj.dt = env.dt();
   env.reset(object, seed, cell);
-  ExpertOptions eo = expert_options;
-  eo.seed = seed;
-  ScriptedExpert expert(env, eo);
+  controller.reset(env, seed);
+  const std::string& group = env.task().tactile_group;
   int64_t taxels = 0, sdim = 0, adim = 0, w = 0, h = 0;
   while (!env.done()) {
-    const Eigen::VectorXd a = expert.act(env);
+    const Eigen::VectorXd a = controller.act(env);
     if (record) {
       const TaskObservation o = env.observe();
-      record_step(*record, o, a);
+      record_step(*record, group, o, a);
       taxels = 0;
       for (const auto& pad : o.tactile.pads) taxels += static_cast<int64_t>(pad.size());
       sdim = o.state.size();
@@ -51,13 +50,15 @@ EpisodeMetrics run_expert_episode(PickPlaceEnv& env, const std::string& object, 
       w = o.width, h = o.height;
     }
     env.step(a);
+    if (on_step) on_step(env, a);
     const Eigen::Vector3d p = env.tcp_pose().translation();
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) break;
     traj.eef_pos.push_back({p.x(), p.y(), p.z()});
-    traj.gripper_action.push_back(a[a.size() - 1]);
+    // The effector columns after the 9 pose columns: a gripper's width, a hand's joints (mean).
+    traj.gripper_action.push_back(a.size() > 9 ? a.tail(a.size() - 9).mean() : 0.0);
     traj.gripper_width.push_back(env.gripper_width());
   }
-  m.retries = expert.retries();
+  m.retries = controller.retries();
   m.success = env.success();
   m.completion_steps = env.success() ? env.success_step() : env.steps();
   m.failure = env.success() ? "" : (env.failure().empty() ? "timeout after " + std::to_string(env.steps()) + " steps" : env.failure());
@@ -66,7 +67,7 @@ EpisodeMetrics run_expert_episode(PickPlaceEnv& env, const std::string& object, 
     const int64_t T = static_cast<int64_t>(record->actions.data.size()) / std::max<int64_t>(adim, 1);
     record->actions.shape = {T, adim};
     record->state.shape = {T, sdim};
-    record->tactile["gripper"].shape = {T, taxels, 3};
+    record->tactile[group].shape = {T, taxels, 3};
     if (!record->base_rgb.data.empty()) {
       record->base_rgb.shape = {T, h, w, 3};
       record->wrist_rgb.shape = {T, h, w, 3};
@@ -78,6 +79,12 @@ EpisodeMetrics run_expert_episode(PickPlaceEnv& env, const std::string& object, 
     record->attrs.fps = env.task().control_hz;
   }
   return m;
+}
+
+EpisodeMetrics run_expert_episode(TaskEnv& env, const std::string& object, uint64_t seed, int cell, const ExpertOptions& expert,
+                                  Episode* record) {
+  const std::unique_ptr<Controller> c = make_expert(expert);
+  return run_episode(env, *c, object, seed, cell, record);
 }
 
 }  // namespace vtla::bench

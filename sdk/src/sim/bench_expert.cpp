@@ -9,7 +9,7 @@
 #include <random>
 
 #include "bench_geometry.hpp"
-#include "vtla/bench.hpp"
+#include "vtla/bench_pick_place.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::bench {

@@ -35,9 +35,8 @@ ObjectSpec parse_object(const ConfigNode& n) {
   ObjectSpec o;
   o.name = n.at("name").as_string();
   o.label = n.get_string("label", o.name);
-  o.shape = n.get_string("shape", "box");
-  if (o.shape != "box" && o.shape != "cylinder")
-    throw Error(n.at("shape").loc().str(), "object '" + o.name + "': shape must be box or cylinder, got '" + o.shape + "'");
+  o.node = n;
+  o.shape = n.get_string("shape", "box");  // each environment checks the shapes it can build
   o.size = fixed<3>(n.at("size"), "size");
   if (const ConfigNode* m = n.find("mass")) o.mass = fixed<2>(*m, "mass");
   if (const ConfigNode* f = n.find("friction")) o.friction = fixed<2>(*f, "friction");
@@ -57,7 +56,10 @@ TaskConfig TaskConfig::load(const std::string& path) {
   const ConfigNode root = parse_yaml_file(path);
   TaskConfig t;
   t.source = path;
+  t.root = root;
   t.name = root.at("task").as_string();
+  t.kind = root.get_string("kind", t.kind);
+  t.tactile_group = root.get_string("tactile_group", t.tactile_group);
   t.urdf = beside(path, root.at("robot").as_string());
   t.layout = beside(path, root.at("tactile_layout").as_string());
   t.effector = root.at("end_effector");
@@ -103,6 +105,13 @@ const ObjectSpec& TaskConfig::object(const std::string& name) const {
     names += (names.empty() ? "" : ", ") + o.name;
   }
   throw Error(source, "task " + this->name + " has no object '" + name + "' (objects: " + names + ")");
+}
+
+std::array<double, 2> TaskConfig::grid_xy(int cell) const {
+  const int c = ((cell % grid_cells()) + grid_cells()) % grid_cells();
+  const int ix = c % grid_nx, iy = c / grid_nx;
+  auto lerp = [](const std::array<double, 2>& r, int i, int n) { return n == 1 ? 0.5 * (r[0] + r[1]) : r[0] + (r[1] - r[0]) * i / (n - 1); };
+  return {lerp(grid_x, ix, grid_nx), lerp(grid_y, iy, grid_ny)};
 }
 
 std::vector<std::string> TaskConfig::object_names(bool unseen) const {

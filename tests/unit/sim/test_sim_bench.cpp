@@ -10,6 +10,7 @@
 
 #include "error_of.hpp"
 #include "vtla/bench.hpp"
+#include "vtla/bench_pick_place.hpp"
 #include "vtla/core/registry.hpp"
 
 namespace vtla::bench {

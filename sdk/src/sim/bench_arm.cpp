@@ -1,0 +1,215 @@
+// The shared robot machinery of the benchmark environments (bench_arm.hpp).
+#include "bench_arm.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+
+#include "vtla/core/error.hpp"
+
+namespace vtla::bench::detail {
+
+namespace {
+
+// Shoulder and elbow joints get arm_kp and strong damping, the wrists wrist_kp.
+bool is_wrist(const std::string& joint) { return joint.rfind("wrist", 0) == 0; }
+
+}  // namespace
+
+ArmRig::ArmRig(const TaskConfig& task, std::shared_ptr<const EndEffector> effector, bool render)
+    : task_(task), eef_(std::move(effector)), render_(render) {
+  if (!eef_) throw Error(task.source, "no end-effector");
+  layout_ = tactile::TactileLayout::load(task.layout);
+}
+
+Eigen::VectorXd ArmRig::solve_home(const Eigen::Isometry3d& tool) const {
+  const KinematicChain& chain = eef_->arm_chain();
+  const KinematicChain elbow = eef_->model().chain("forearm_link", chain.root());
+  Eigen::VectorXd best_q;
+  double best = -1e9;
+  for (double pan : {0.0, M_PI})
+    for (double lift : {-0.5, -1.0, -1.5, -2.0, -2.5})
+      for (double el : {-2.2, -1.2, 1.2, 2.2})
+        for (double w1 : {-1.5, 0.0, 1.5})
+          for (double w2 : {-1.5708, 1.5708}) {
+            Eigen::VectorXd seed(6);
+            seed << pan, lift, el, w1, w2, 0.0;
+            const IkResult r = chain.inverse(tool, seed);
+            if (!r.converged || r.q.cwiseAbs().maxCoeff() > M_PI + 0.3) continue;
+            const double z = elbow.forward(r.q.head(elbow.dof())).translation().z();
+            if (z > best) best = z, best_q = r.q;
+          }
+  if (best_q.size() == 0) {
+    const Eigen::Vector3d p = tool.translation();
+    throw Error(task_.source, "no IK solution for the home pose (tool at " + std::to_string(p.x()) + ", " +
+                                  std::to_string(p.y()) + ", " + std::to_string(p.z()) + ")");
+  }
+  return best_q;
+}
+
+std::string ArmRig::actuator_xml(double finger_force) const {
+  std::string act;
+  for (const std::string& j : eef_->arm_chain().joint_names())
+    act += "<position name=\"act_" + j + "\" joint=\"" + j + "\" kp=\"" + std::to_string(is_wrist(j) ? task_.wrist_kp : task_.arm_kp) +
+           "\" forcelimited=\"true\" forcerange=\"" + (is_wrist(j) ? "-28 28" : "-150 150") + "\"/>";
+  const std::string f = std::to_string(finger_force);
+  for (const std::string& j : eef_->effector_joint_names())
+    act += "<position name=\"act_" + j + "\" joint=\"" + j + "\" kp=\"" + std::to_string(task_.finger_kp) +
+           "\" forcelimited=\"true\" forcerange=\"-" + f + " " + f + "\"/>";
+  return act;
+}
+
+Eigen::VectorXd ArmRig::open_effector_q(const Eigen::VectorXd& arm_q) const {
+  RobotState s;
+  s.arm_q = arm_q;
+  s.effector_q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(eef_->effector_joint_names().size()));
+  EffectorCommand cmd;
+  cmd.tool_pose = eef_->tool_pose(s);
+  cmd.gripper_width = 1e9;  // a gripper: clamped to the maximum opening
+  const ActionSpace& space = eef_->action_space();
+  if (space.dim > 10) cmd.effector_q = s.effector_q;  // a hand: every finger joint at 0 (extended)
+  const Eigen::VectorXd a = eef_->encode_action(cmd, s);
+  return eef_->decode(a.transpose(), s)[0].effector_q;
+}
+
+void ArmRig::load(const std::string& xml) {
+  scene_ = std::make_unique<sim::Scene>(sim::Scene::from_xml(xml, task_.name + ".xml"));
+  mjModel* m = scene_->model();
+  m->opt.integrator = mjINT_IMPLICIT;
+  // Grasping: elliptic friction cones with a high impedance ratio and a few no-slip iterations,
+  // so a pinched object inside its friction cone does not creep (MuJoCo's soft contacts
+  // otherwise let it slide slowly under any load).
+  m->opt.cone = mjCONE_ELLIPTIC;
+  m->opt.impratio = 10.0;
+  m->opt.noslip_iterations = 3;
+  arm_qpos_.clear(), arm_dof_.clear(), arm_act_.clear(), eff_qpos_.clear(), eff_dof_.clear(), eff_act_.clear();
+  for (const std::string& j : eef_->arm_chain().joint_names()) {
+    const int id = scene_->joint(j);
+    arm_qpos_.push_back(m->jnt_qposadr[id]);
+    arm_dof_.push_back(m->jnt_dofadr[id]);
+    arm_act_.push_back(scene_->actuator("act_" + j));
+    m->dof_damping[m->jnt_dofadr[id]] = is_wrist(j) ? 20.0 : 120.0;
+    m->dof_armature[m->jnt_dofadr[id]] = 0.05;
+  }
+  for (const std::string& j : eef_->effector_joint_names()) {
+    const int id = scene_->joint(j);
+    eff_qpos_.push_back(m->jnt_qposadr[id]);
+    eff_dof_.push_back(m->jnt_dofadr[id]);
+    eff_act_.push_back(scene_->actuator("act_" + j));
+    m->dof_damping[m->jnt_dofadr[id]] = 12.0;
+    m->dof_armature[m->jnt_dofadr[id]] = 0.01;
+  }
+  // The robot's own geoms get a low friction so that the object's (varied) friction decides the
+  // grip: MuJoCo uses the larger of the two geoms' friction.
+  mount_body_ = scene_->body("robot_mount");
+  for (int g = 0; g < m->ngeom; ++g)
+    if (is_robot_body(m->geom_bodyid[g])) m->geom_friction[3 * g] = 0.3;
+  rig_ = std::make_unique<sim::TactileRig>(*scene_, layout_);
+  if (render_) {
+    if (!renderer_) renderer_ = std::make_unique<sim::Renderer>(*scene_, task_.image_width, task_.image_height);
+    else renderer_->attach(*scene_);
+  }
+  steps = success_step = 0;
+  success = false;
+  failure.clear();
+}
+
+bool ArmRig::is_robot_body(int body) const {
+  const mjModel* m = scene_->model();
+  for (int b = body; b > 0; b = m->body_parentid[b])
+    if (b == mount_body_) return true;
+  return false;
+}
+
+void ArmRig::home(const Eigen::VectorXd& arm_q, const Eigen::VectorXd& effector_q, int settle_steps) {
+  std::vector<double> q = scene_->qpos();
+  for (size_t i = 0; i < arm_qpos_.size(); ++i) q[static_cast<size_t>(arm_qpos_[i])] = arm_q[static_cast<Eigen::Index>(i)];
+  for (size_t i = 0; i < eff_qpos_.size(); ++i) q[static_cast<size_t>(eff_qpos_[i])] = effector_q[static_cast<Eigen::Index>(i)];
+  scene_->set_qpos(q);
+  scene_->forward();
+  set_targets(arm_q, effector_q);
+  for (int k = 0; k < settle_steps; ++k) {
+    compensate();
+    scene_->step(1);
+  }
+}
+
+// Gravity and Coriolis compensation on the robot's joints, as a real arm's controller does.
+void ArmRig::compensate() {
+  mjData* d = scene_->data();
+  for (int k : arm_dof_) d->qfrc_applied[k] = d->qfrc_bias[k];
+  for (int k : eff_dof_) d->qfrc_applied[k] = d->qfrc_bias[k];
+}
+
+void ArmRig::set_targets(const Eigen::VectorXd& arm, const Eigen::VectorXd& effector) {
+  mjData* d = scene_->data();
+  for (size_t i = 0; i < arm_act_.size(); ++i) d->ctrl[arm_act_[i]] = arm[static_cast<Eigen::Index>(i)];
+  for (size_t i = 0; i < eff_act_.size(); ++i) d->ctrl[eff_act_[i]] = effector[static_cast<Eigen::Index>(i)];
+}
+
+void ArmRig::execute(const Eigen::VectorXd& action) {
+  if (done()) throw Error(task_.name + " step", "the episode is over (reset first)");
+  const int dim = eef_->action_space().dim;
+  if (action.size() != dim)
+    throw Error(task_.name + " step", "action has shape [" + std::to_string(action.size()) + "]; the effector expects [" +
+                                          std::to_string(dim) + "]");
+  try {
+    const EffectorCommand cmd = eef_->decode(action.transpose(), state())[0];
+    set_targets(cmd.arm_q, cmd.effector_q);
+    for (int k = 0; k < task_.substeps; ++k) {
+      compensate();
+      scene_->step(1);
+    }
+  } catch (const Error& e) {
+    failure = std::string("error: ") + e.what();
+  }
+  ++steps;
+  if (failure.empty() && scene_->diverged()) {
+    std::string w;
+    for (const auto& s : scene_->warnings()) w += (w.empty() ? "" : "; ") + s;
+    failure = "diverged: " + (w.empty() ? std::string("non-finite state") : w);
+  }
+}
+
+void ArmRig::latch_success() {
+  if (success || !failure.empty()) return;
+  success = true;
+  success_step = steps;
+}
+
+bool ArmRig::done() const { return success || !failure.empty() || steps >= task_.max_steps; }
+
+RobotState ArmRig::state() const {
+  const mjData* d = scene_->data();
+  RobotState s;
+  s.arm_q.resize(static_cast<Eigen::Index>(arm_qpos_.size()));
+  for (size_t i = 0; i < arm_qpos_.size(); ++i) s.arm_q[static_cast<Eigen::Index>(i)] = d->qpos[arm_qpos_[i]];
+  s.effector_q.resize(static_cast<Eigen::Index>(eff_qpos_.size()));
+  for (size_t i = 0; i < eff_qpos_.size(); ++i) s.effector_q[static_cast<Eigen::Index>(i)] = d->qpos[eff_qpos_[i]];
+  return s;
+}
+
+Eigen::Isometry3d ArmRig::tcp_pose() const { return eef_->tool_pose(state()); }
+
+TaskObservation ArmRig::observe(const std::string& prompt) {
+  TaskObservation o;
+  if (render_) {
+    const sim::CameraImage base = renderer_->render(*scene_, "base");
+    const sim::CameraImage wrist = renderer_->render(*scene_, "wrist");
+    o.width = base.width;
+    o.height = base.height;
+    o.base_rgb = base.rgb;
+    o.wrist_rgb = wrist.rgb;
+  }
+  o.tactile = rig_->forces(*scene_);
+  o.state = eef_->encode_state(state());
+  o.prompt = prompt;
+  return o;
+}
+
+std::vector<uint8_t> ArmRig::render(const std::string& camera) {
+  if (!renderer_) throw Error(task_.name, "camera '" + camera + "': the environment was built without rendering");
+  return renderer_->render(*scene_, camera).rgb;
+}
+
+}  // namespace vtla::bench::detail

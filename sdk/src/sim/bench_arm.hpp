@@ -1,0 +1,77 @@
+#pragma once
+// The robot half every benchmark environment shares (internal to libvtla): the UR5 + effector
+// with position actuators and gravity compensation, action execution through the effector plugin
+// (decode + IK -> joint targets, `substeps` physics steps), divergence and error capture, the
+// tactile rig, camera rendering and the episode's bookkeeping (steps, latched success, failure).
+// An environment writes its scene (SceneBuilder + robot + actuator_xml()), calls load(), homes the
+// arm and decides success; everything else lives here.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "vtla/bench.hpp"
+#include "vtla/sim.hpp"
+
+namespace vtla::bench::detail {
+
+class ArmRig {
+ public:
+  ArmRig(const TaskConfig& task, std::shared_ptr<const EndEffector> effector, bool render);
+
+  // Joint angles for a tool pose: IK from a grid of seeds, keeping the solution whose elbow
+  // (forearm_link) is highest. Error naming the task when none converges.
+  Eigen::VectorXd solve_home(const Eigen::Isometry3d& tool) const;
+  // The <actuator> entries (act_<joint>) for the arm's and the effector's joints.
+  std::string actuator_xml(double finger_force = 30.0) const;
+  // The effector's joint angles at its widest opening (an action whose gripper column is the max).
+  Eigen::VectorXd open_effector_q(const Eigen::VectorXd& arm_q) const;
+
+  // Compiles the scene, configures the solver (implicit integrator, elliptic cones, no-slip),
+  // joint damping, the robot's low friction (the objects' friction decides a grip), the tactile
+  // rig and the renderer, and clears the episode's bookkeeping.
+  void load(const std::string& xml);
+  // Puts the arm and effector at q, holds them there and lets the world settle.
+  void home(const Eigen::VectorXd& arm_q, const Eigen::VectorXd& effector_q, int settle_steps);
+  // One control step (see TaskEnv::step); the caller checks success afterwards.
+  void execute(const Eigen::VectorXd& action);
+  // Sets success at the current step unless it failed or already succeeded.
+  void latch_success();
+
+  TaskObservation observe(const std::string& prompt);
+  std::vector<uint8_t> render(const std::string& camera);
+  RobotState state() const;
+  Eigen::Isometry3d tcp_pose() const;
+  bool done() const;
+  // Is this body part of the robot (a descendant of robot_mount)?
+  bool is_robot_body(int body) const;
+
+  sim::Scene& scene() { return *scene_; }
+  const sim::Scene& scene() const { return *scene_; }
+  const sim::TactileRig& rig() const { return *rig_; }
+  const TaskConfig& task() const { return task_; }
+  const EndEffector& effector() const { return *eef_; }
+  const tactile::TactileLayout& layout() const { return layout_; }
+
+  int steps = 0, success_step = 0;
+  bool success = false;
+  std::string failure;
+
+ private:
+  void compensate();
+  void set_targets(const Eigen::VectorXd& arm, const Eigen::VectorXd& effector);
+
+  TaskConfig task_;
+  std::shared_ptr<const EndEffector> eef_;
+  tactile::TactileLayout layout_;
+  bool render_ = false;
+  std::unique_ptr<sim::Scene> scene_;
+  std::unique_ptr<sim::Renderer> renderer_;
+  std::unique_ptr<sim::TactileRig> rig_;
+  std::vector<int> arm_qpos_, arm_dof_, arm_act_, eff_qpos_, eff_dof_, eff_act_;
+  int mount_body_ = -1;
+};
+
+}  // namespace vtla::bench::detail
