@@ -20,6 +20,13 @@ ArmRig::ArmRig(const TaskConfig& task, std::shared_ptr<const EndEffector> effect
     : task_(task), eef_(std::move(effector)), render_(render) {
   if (!eef_) throw Error(task.source, "no end-effector");
   layout_ = tactile::TactileLayout::load(task.layout);
+  if (const ConfigNode* g = task.root.find("gains")) {
+    finger_force = g->get_float("finger_force", finger_force);
+    finger_damping = g->get_float("finger_damping", finger_damping);
+    finger_armature = g->get_float("finger_armature", finger_armature);
+    if (!(finger_force > 0) || !(finger_damping >= 0) || !(finger_armature >= 0))
+      throw Error(g->loc().str(), "gains: finger_force must be positive, finger_damping and finger_armature >= 0");
+  }
 }
 
 Eigen::VectorXd ArmRig::solve_home(const Eigen::Isometry3d& tool) const {
@@ -96,8 +103,8 @@ void ArmRig::load(const std::string& xml) {
     eff_qpos_.push_back(m->jnt_qposadr[id]);
     eff_dof_.push_back(m->jnt_dofadr[id]);
     eff_act_.push_back(scene_->actuator("act_" + j));
-    m->dof_damping[m->jnt_dofadr[id]] = 12.0;
-    m->dof_armature[m->jnt_dofadr[id]] = 0.01;
+    m->dof_damping[m->jnt_dofadr[id]] = finger_damping;
+    m->dof_armature[m->jnt_dofadr[id]] = finger_armature;
   }
   // The robot's own geoms get a low friction so that the object's (varied) friction decides the
   // grip: MuJoCo uses the larger of the two geoms' friction.

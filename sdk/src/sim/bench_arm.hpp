@@ -55,6 +55,10 @@ class ArmRig {
   const EndEffector& effector() const { return *eef_; }
   const tactile::TactileLayout& layout() const { return layout_; }
 
+  // The effector joints' servo limit [N or N m], damping and armature: gains.finger_force /
+  // finger_damping / finger_armature in the task file (defaults: the parallel gripper's 30 N, 12, 0.01).
+  double finger_force = 30.0, finger_damping = 12.0, finger_armature = 0.01;
+
   int steps = 0, success_step = 0;
   bool success = false;
   std::string failure;

@@ -23,4 +23,14 @@ inline Eigen::Matrix3d tool_down(double phi) {
   return R;
 }
 
+// The hand's side-grasp orientation: palm normal (hand x) along the horizontal approach direction
+// (cos phi, sin phi, 0), hand y (index side) up, the fingers (hand z) horizontal.
+inline Eigen::Matrix3d palm_facing(double phi) {
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(std::cos(phi), std::sin(phi), 0.0);
+  R.col(1) = Eigen::Vector3d(0.0, 0.0, 1.0);
+  R.col(2) = R.col(0).cross(R.col(1));
+  return R;
+}
+
 }  // namespace vtla::bench::detail
