@@ -43,7 +43,9 @@ const char* phase_name(Phase p) {
 constexpr int kCurling = 3;          // index, middle, ring hook the bottle; the thumb stays parked
 constexpr double kContact = 0.3;     // N: a finger feels the bottle
 constexpr double kWrap = 0.6;        // curl at which the proximal phalanx lies over the bottle
-constexpr double kBackOff = 0.08;    // m: pre-grasp distance behind the bottle along the approach
+constexpr double kBackOff = 0.08;
+constexpr double kFreeRate = 0.006;     // curl per step behind the bottle before touching it
+constexpr double kBlindSqueeze = 0.025; // touch off: curl past the seen far face (~2.5 mm)    // m: pre-grasp distance behind the bottle along the approach
 // Where the bottle sits in the hand frame (hand_base_link): its near face on the palm pads
 // (x = 0.018) plus a small gap, its top side just under the curled proximal phalanges.
 constexpr double kPalmFace = 0.018, kPalmGap = 0.002, kUnderFingers = 0.099;
@@ -171,7 +173,7 @@ HandExpert::HandExpert(const PickPlaceHandEnv& env, ExpertOptions options) : imp
   I.speed = uniform(I.rng, 0.15, 0.24);
   I.squeeze_rate = uniform(I.rng, 0.0015, 0.0025);
   I.pause = std::round(uniform(I.rng, 3, 8));
-  I.force = uniform(I.rng, 1.2, 1.8);
+  I.force = uniform(I.rng, 0.8, 1.2);
   I.new_offset();
   const std::vector<std::string> joints = env.effector().effector_joint_names();
   const char* const fingers[4] = {"index", "middle", "ring", "thumb"};
@@ -220,6 +222,17 @@ Eigen::VectorXd HandExpert::act(const PickPlaceHandEnv& env) {
     }
     return open;
   };
+  // Touch keeps the grip while the bottle is carried: a finger whose pads feel less than the
+  // target (the load shifting under acceleration) curls a little further.
+  auto hold_grip = [&] {
+    if (!I.opt.touch) return;
+    for (int k = 0; k < kCurling; ++k)
+      if (f[static_cast<size_t>(k)] < I.force) {
+        double& c = I.curl[static_cast<size_t>(k)];
+        c = std::min(1.0, c + I.squeeze_rate);
+      }
+  };
+  if (I.phase == Phase::Lift || I.phase == Phase::Transport || I.phase == Phase::Lower) hold_grip();
   switch (I.phase) {
     case Phase::Approach:
       if (I.move(env, dt)) {
@@ -237,7 +250,9 @@ Eigen::VectorXd HandExpert::act(const PickPlaceHandEnv& env) {
         for (int k = 0; k < kCurling; ++k) {
           double& c = I.curl[static_cast<size_t>(k)];
           const bool felt = f[static_cast<size_t>(k)] >= I.force;
-          if (!felt) c = std::min(1.0, c + (c < kWrap - 0.05 ? 0.02 : I.squeeze_rate));
+          // Fast while the finger swings free, slowly once its pads touch the bottle.
+          const double rate = c < kWrap - 0.05 ? 0.02 : (f[static_cast<size_t>(k)] < kContact ? kFreeRate : I.squeeze_rate);
+          if (!felt) c = std::min(1.0, c + rate);
           all = all && felt;
           missed = missed || (c >= 1.0 && f[static_cast<size_t>(k)] < kContact);
         }
@@ -245,10 +260,10 @@ Eigen::VectorXd HandExpert::act(const PickPlaceHandEnv& env) {
         else if (missed && I.retries < I.opt.max_retries) retry();  // curled through without touching
         else if (missed || I.timer > 300) start_lift();
       } else {
-        const double target = std::min(1.0, I.planned_curl + 0.012);
+        const double target = std::min(1.0, I.planned_curl + kBlindSqueeze);
         bool there = true;
         for (double& c : I.curl) {
-          c = std::min(target, c + (c < kWrap - 0.05 ? 0.02 : I.squeeze_rate));
+          c = std::min(target, c + (c < kWrap - 0.05 ? 0.02 : kFreeRate));
           there = there && c >= target;
         }
         if (there && I.timer > 12 + I.pause) start_lift();
