@@ -13,3 +13,8 @@ add_dependencies(test_sim_objtac vtla_cli)
 # that succeeds for a fixed seed, and `vtla datagen demos --n 2` read back by the episode reader.
 vtla_add_test(test_sim_bench SOURCES test_sim_bench.cpp LINK vtla::vtla)
 add_dependencies(test_sim_bench vtla_cli vtla_plugin_parallel_gripper)
+
+# pick_place_hand: the task file, 25-D actions / state and 11 pads, a wrong-width action error,
+# a seeded scripted-expert episode that succeeds and records its tactile group.
+vtla_add_test(test_sim_hand SOURCES test_sim_hand.cpp LINK vtla::vtla)
+add_dependencies(test_sim_hand vtla_plugin_dexterous_hand)
