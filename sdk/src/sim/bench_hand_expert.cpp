@@ -45,6 +45,8 @@ constexpr double kContact = 0.3;     // N: a finger feels the bottle
 constexpr double kWrap = 0.6;        // curl at which the proximal phalanx lies over the bottle
 constexpr double kBackOff = 0.08;
 constexpr double kFreeRate = 0.006;     // curl per step behind the bottle before touching it
+constexpr double kCarryMargin = 1.4;  // touch: grip target x this for the carry
+constexpr double kSlip = 0.004;        // m the bottle may slide in the hand before touch grips harder
 constexpr double kBlindSqueeze = 0.025; // touch off: curl past the seen far face (~2.5 mm)    // m: pre-grasp distance behind the bottle along the approach
 // Where the bottle sits in the hand frame (hand_base_link): its near face on the palm pads
 // (x = 0.018) plus a small gap, its top side just under the curled proximal phalanges.
@@ -214,6 +216,11 @@ Eigen::VectorXd HandExpert::act(const PickPlaceHandEnv& env) {
     I.goal = I.p + Eigen::Vector3d(0, 0, 0.10);
     I.go(Phase::Lift);
   };
+  // How far the bottle has slid down in the hand since the lift check.
+  auto slip = [&] {
+    const double now = env.tcp_pose().translation().z() - (env.object_pose().translation().z() - o.size[2] / 2);
+    return now - I.tcp_over_bottom;
+  };
   auto open_step = [&](double rate) {
     bool open = true;
     for (double& c : I.curl) {
@@ -279,6 +286,8 @@ Eigen::VectorXd HandExpert::act(const PickPlaceHandEnv& env) {
           break;
         }
         const Eigen::Vector3d t = env.tcp_pose().translation(), c = env.object_pose().translation();
+        // Carrying accelerates the load: touch firms the grip by a margin before moving off.
+        if (I.opt.touch) I.force *= kCarryMargin;
         I.tcp_over_bottom = t.z() - (c.z() - o.size[2] / 2);
         I.obj_in_tcp = Eigen::Vector2d(c.x() - t.x(), c.y() - t.y());
         const std::array<double, 2> plate = env.plate_xy();
@@ -292,6 +301,11 @@ Eigen::VectorXd HandExpert::act(const PickPlaceHandEnv& env) {
       if (I.opt.touch && grip < kContact && I.retries < I.opt.max_retries) {
         retry();
         break;
+      }
+      // The bottle sliding down in the hand (slip) calls for a firmer grip at once.
+      if (I.opt.touch && slip() > kSlip) {
+        I.force *= 1.3;
+        I.tcp_over_bottom += slip();  // where the bottle now sits in the hand
       }
       if (I.move(env, dt)) {
         I.goal.z() = env.plate_top() + I.tcp_over_bottom + 0.004;
