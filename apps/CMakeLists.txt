@@ -3,9 +3,9 @@ file(GLOB VTLA_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(NOT VTLA_APP_SOURCES)
   return()
 endif()
-# cmd_datagen*.cpp and cmd_rollout.cpp drive the simulator: built with VTLA_WITH_SIM only.
+# cmd_datagen*.cpp, cmd_rollout.cpp and cmd_task.cpp drive the simulator: built with VTLA_WITH_SIM only.
 if(NOT VTLA_WITH_SIM)
-  list(FILTER VTLA_APP_SOURCES EXCLUDE REGEX "/cmd_(datagen.*|rollout)\\.cpp$")
+  list(FILTER VTLA_APP_SOURCES EXCLUDE REGEX "/cmd_(datagen.*|rollout|task)\\.cpp$")
 endif()
 add_executable(vtla_cli ${VTLA_APP_SOURCES})
 if(VTLA_WITH_SIM)

@@ -23,6 +23,7 @@ void add_encode_command(CLI::App& app);
 void add_datagen_command(CLI::App& app);  // VTLA_WITH_SIM only
 void add_datagen_demos(CLI::App& datagen);  // VTLA_WITH_SIM only (cmd_datagen_demos.cpp)
 void add_rollout_command(CLI::App& app);  // VTLA_WITH_SIM only
+void add_task_command(CLI::App& app);     // VTLA_WITH_SIM only (cmd_task.cpp)
 void add_objtac_command(CLI::App& app);
 
 // Shared helpers (common.cpp).

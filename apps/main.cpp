@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
 #ifdef VTLA_WITH_SIM
   vtla::cli::add_datagen_command(app);
   vtla::cli::add_rollout_command(app);
+  vtla::cli::add_task_command(app);
 #endif
   try {
     app.parse(argc, argv);

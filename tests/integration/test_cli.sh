@@ -142,6 +142,17 @@ if "$vtla" --help 2>/dev/null | grep -q "datagen"; then
   expect_error datagen.table "table.yaml:2:.*material 'stone'" -- "$vtla" datagen objtac --out "$tmp/dg" --objects "$tmp/table.yaml" --quiet
   mkdir -p "$tmp/dg_full" && touch "$tmp/dg_full/x"
   expect_error datagen.nonempty "dg_full: already exists and is not an empty folder" -- "$vtla" datagen objtac --out "$tmp/dg_full" --quiet
+  # task files: list, and show's errors and pictures (skipped where there is no EGL)
+  expect_ok task.list "^pick_place_gripper  kind pick_place  objects can,coffee_bottle" -- "$vtla" task list
+  expect_error task.show.object "no object 'teapot' \\(objects: can, coffee_bottle" -- "$vtla" task show --object teapot --out "$tmp/show"
+  expect_error task.show.task "task 'nowhere'" -- "$vtla" task show --task nowhere --out "$tmp/show"
+  if "$vtla" task show --size 32 --steps 5 --out "$tmp/show" >"$tmp/out" 2>"$tmp/err"; then
+    for f in base wrist tactile; do
+      if [ -s "$tmp/show/pick_place_gripper_can_$f.png" ]; then ok; else bad "task show: no $f picture"; fi
+    done
+  elif ! grep -q "EGL" "$tmp/err"; then
+    bad "task show: $(cat "$tmp/err")"
+  fi
 fi
 
 # IK round trip: FK of the IK solution reproduces the target translation.
