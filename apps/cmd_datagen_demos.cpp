@@ -33,7 +33,8 @@ void demos(const DemoArgs& a) {
       s = e + 1;
     }
   }
-  const int n = a.n > 0 ? a.n : 40 * static_cast<int>(chosen.size());  // the paper's 40 per object
+  // The paper's counts: 40 per object, 54 per peg (the task file's demos_per_object).
+  const int n = a.n > 0 ? a.n : task.demos_per_object * static_cast<int>(chosen.size());
   const auto env = bench::make_env(task, bench::make_effector(task, default_registry()), !a.no_render);
   EpisodeWriter writer(a.out, {"mujoco 2.2 " + task.name + " (scripted expert)", 0});
   // Failed demonstrations are not kept: plan up to 3n episodes and stop at n successes.
@@ -73,7 +74,7 @@ void add_datagen_demos(CLI::App& datagen) {
   auto a = std::make_shared<DemoArgs>();
   auto* c = datagen.add_subcommand("demos", "Scripted-expert demonstrations of a benchmark task (episode HDF5)");
   c->add_option("--task", a->task, "Task name (configs/tasks/<name>.yaml) or file")->capture_default_str();
-  c->add_option("--n", a->n, "Successful episodes to record (default: 40 per training object)")->check(CLI::Range(1, 1000000));
+  c->add_option("--n", a->n, "Successful episodes to record (default: the task's demos_per_object per training object)")->check(CLI::Range(1, 1000000));
   c->add_option("--out", a->out, "Output episode file (.h5), written atomically")->required();
   c->add_option("--seed", a->seed, "Seed: the same seed gives the same file");
   c->add_option("--objects", a->objects, "Comma-separated object ids (default: the task's training objects)");

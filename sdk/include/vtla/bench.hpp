@@ -66,6 +66,7 @@ struct VTLA_API TaskConfig {
   std::array<double, 2> plate_xy{0.45, 0.20};
   double plate_radius = 0.085;
   double arm_kp = 2500.0, wrist_kp = 600.0, finger_kp = 800.0;  // position actuator gains
+  int demos_per_object = 40;         // `vtla datagen demos` default count per training object
   std::vector<ObjectSpec> objects;
 
   static TaskConfig load(const std::string& path);

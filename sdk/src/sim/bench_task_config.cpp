@@ -93,6 +93,10 @@ TaskConfig TaskConfig::load(const std::string& path) {
     t.wrist_kp = g->get_float("wrist_kp", t.wrist_kp);
     t.finger_kp = g->get_float("finger_kp", t.finger_kp);
   }
+  if (const ConfigNode* d = root.find("demos_per_object")) {
+    t.demos_per_object = static_cast<int>(d->as_int());
+    if (t.demos_per_object < 1) throw Error(d->loc().str(), "demos_per_object must be >= 1, got " + d->as_string());
+  }
   for (const ConfigNode& o : root.at("objects").elements()) t.objects.push_back(parse_object(o));
   if (t.objects.empty()) throw Error(path, "objects: the task needs at least one object");
   return t;

@@ -13,3 +13,8 @@ add_dependencies(test_sim_objtac vtla_cli)
 # that succeeds for a fixed seed, and `vtla datagen demos --n 2` read back by the episode reader.
 vtla_add_test(test_sim_bench SOURCES test_sim_bench.cpp LINK vtla::vtla)
 add_dependencies(test_sim_bench vtla_cli vtla_plugin_parallel_gripper)
+
+# peg_insertion: clearances from the compiled geometry, the walls under load, task-file errors,
+# a seeded expert insertion, the wrist-camera occlusion rule.
+vtla_add_test(test_sim_peg SOURCES test_sim_peg.cpp LINK vtla::vtla mujoco::mujoco)
+add_dependencies(test_sim_peg vtla_plugin_parallel_gripper)
