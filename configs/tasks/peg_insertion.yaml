@@ -26,7 +26,7 @@ gains: {arm_kp: 2500, wrist_kp: 600, finger_kp: 2000}  # stiffer fingers: a 15 m
 hole: {xy: [0.45, 0.15], yaw: 0.0, height: 0.04, wall: 0.012, segments: 32}
 insertion: {depth: 0.02}               # success: the peg's bottom 20 mm below the hole's top
 wrist_occlusion: {height: 0.10, radius: 0.08}  # the wrist image is blanked this close to the hole
-peg_contact: {solref: [0.004, 1.0], solimp: [0.95, 0.99, 0.0005], margin: 0.001, torsional: 0.02}
+peg_contact: {solref: [0.004, 1.0], solimp: [0.95, 0.99, 0.0005], margin: 0.0, torsional: 0.02}
 objects:
   - {name: square_peg,   label: square peg,   shape: square,   size: [0.015, 0.015, 0.07], clearance_mm: 0.9, mass: [0.05, 0.20], friction: [0.35, 1.0], rgba: [0.85, 0.55, 0.15, 1]}
   - {name: triangle_peg, label: triangle peg, shape: triangle, size: [0.018, 0.018, 0.07], clearance_mm: 1.8, mass: [0.05, 0.20], friction: [0.35, 1.0], rgba: [0.2, 0.7, 0.35, 1]}

@@ -91,9 +91,6 @@ class VTLA_API PegInsertionEnv : public TaskEnv {
   // Per pad (left, right): the compression-weighted mean position of the pad's contact points
   // along pad x (across the finger) [m], the centroid the taxels sample; NaN without contact.
   std::array<double, 2> pad_contact_centroid_x() const;
-  // Per-taxel raw forces (layout pad order), without rendering.
-  tactile::TactileFrame tactile() const;
-  const tactile::TactileLayout& tactile_layout() const;
   bool peg_touches_pads() const;
   // The compiled scene of the current episode (tests, diagnostics: the generated geometry).
   sim::Scene& scene();

@@ -31,7 +31,7 @@ struct PegTaskKeys {
   double occlusion_height = 0.10, occlusion_radius = 0.08;
   std::array<double, 2> solref{0.004, 1.0};
   std::array<double, 3> solimp{0.95, 0.99, 0.0005};
-  double margin = 0.001, torsional = 0.02;
+  double margin = 0.0, torsional = 0.02;
 };
 
 template <size_t N>
@@ -73,7 +73,10 @@ PegTaskKeys parse_keys(const TaskConfig& task) {
   if (const ConfigNode* c = r.find("peg_contact")) {
     if (const ConfigNode* s = c->find("solref")) k.solref = numbers<2>(*s, "peg_contact.solref");
     if (const ConfigNode* s = c->find("solimp")) k.solimp = numbers<3>(*s, "peg_contact.solimp");
-    k.margin = positive(*c, "margin", k.margin, "peg_contact");
+    if (const ConfigNode* m = c->find("margin")) {
+      k.margin = m->as_float();
+      if (!(k.margin >= 0 && k.margin < 0.01)) throw Error(m->loc().str(), "peg_contact.margin must be in [0, 0.01) m, got " + m->as_string());
+    }
     k.torsional = positive(*c, "torsional", k.torsional, "peg_contact");
     // MuJoCo needs a time constant of at least two physics steps to stay stable.
     const double dt = 1.0 / (task.control_hz * task.substeps);
@@ -271,9 +274,9 @@ struct PegInsertionEnv::Impl {
   }
 
   // Contact margin and gap on the walls (MuJoCo takes the larger of two geoms' values, so this
-  // reaches peg-wall contacts only): contacts are found `margin` early (the stiff constraint is
-  // active before any overlap) but push only on actual penetration, so the clearance stays the
-  // geometric one.
+  // reaches peg-wall contacts only): with margin = gap a contact is found `margin` early but pushes
+  // only on actual penetration. The task's default is 0 (docs/sim.md: the general-convex
+  // collider, inflating shapes by the margin, blocked a round peg with room to spare).
   void set_margins() {
     mjModel* m = arm.scene().model();
     const int block = arm.scene().body("hole_block");
@@ -375,8 +378,6 @@ std::array<double, 2> PegInsertionEnv::hole_xy() const { return impl_->keys.hole
 double PegInsertionEnv::hole_yaw() const { return impl_->keys.hole_yaw; }
 double PegInsertionEnv::hole_top() const { return impl_->keys.hole_height; }
 double PegInsertionEnv::insertion_depth() const { return impl_->keys.depth; }
-const tactile::TactileLayout& PegInsertionEnv::tactile_layout() const { return impl_->arm.layout(); }
-tactile::TactileFrame PegInsertionEnv::tactile() const { return impl_->arm.rig().forces(impl_->arm.scene()); }
 
 Eigen::Isometry3d PegInsertionEnv::peg_pose() const {
   const sim::Vec3 p = impl_->arm.scene().body_pos(impl_->peg_body);

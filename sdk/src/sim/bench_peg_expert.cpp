@@ -6,14 +6,11 @@
 // the peg and retries at the next point of a spiral; without touch it pushes down once).
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <random>
 
 #include "bench_geometry.hpp"
 #include "vtla/bench_peg.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/sim.hpp"
 
 namespace vtla::bench {
 
@@ -78,7 +75,7 @@ struct PegExpert::Impl {
   double lift_peg_z0 = 0, lift_tcp_z0 = 0;
   Eigen::Vector2d in_hand = Eigen::Vector2d::Zero();  // peg axis in the tool frame (x, y)
   // The insertion.
-  double insert_yaw = 0, shear0 = 0, start_z = 0;
+  double insert_yaw = 0, shear0 = 0;
   Eigen::Vector2d search = Eigen::Vector2d::Zero();
 
   void go(Phase next) {
@@ -268,7 +265,6 @@ Eigen::VectorXd PegExpert::act(const PegInsertionEnv& env) {
       break;
     case Phase::Align:
       if (I.move(env, dt, 0.05) && I.timer > I.pause) {
-        I.start_z = I.p.z();
         I.shear0 = Impl::vertical_shear(env);
         // Down past the success depth: touch stops early when blocked.
         I.goal = I.over_hole(env, env.hole_top() - env.insertion_depth() - 0.004);
@@ -312,15 +308,6 @@ Eigen::VectorXd PegExpert::act(const PegInsertionEnv& env) {
         I.go(Phase::Approach);
       }
       break;
-  }
-  if (std::getenv("VTLA_PEG_DEBUG") && (I.timer == 0 || env.steps() % 30 == 0)) {  // DEBUG
-    const Eigen::Isometry3d T = env.tcp_pose(), P = env.peg_pose();
-    const Eigen::Vector3d d = T.linear().transpose() * (P.translation() - T.translation());
-    if (env.steps() == 0) std::fprintf(stderr, "peg %s mass %.3f friction %.2f\n", env.object().name.c_str(), env.peg_mass(), env.peg_friction());
-    std::fprintf(stderr, "[%4d] %-9s tcp %.4f %.4f %.4f cmdz %.4f peg %.4f %.4f %.4f inhand est %.4f %.4f true %.4f %.4f f %.2f %.2f shear %.2f depth %.4f tries %d\n",
-                 env.steps(), phase_name(I.phase), T.translation().x(), T.translation().y(), T.translation().z(), I.p.z(),
-                 P.translation().x(), P.translation().y(), P.translation().z(), I.in_hand.x(), I.in_hand.y(), d.x(), d.y(), f[0], f[1],
-                 Impl::vertical_shear(env), env.inserted_depth(), I.tries);
   }
   EffectorCommand cmd;
   cmd.tool_pose = Eigen::Isometry3d::Identity();

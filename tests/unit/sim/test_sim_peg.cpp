@@ -188,6 +188,25 @@ TEST(SimPeg, ExpertInsertsForAFixedSeed) {
   }
 }
 
+// The hole block moved 1.2 mm from where the expert believes it (more than the square's 0.9 mm
+// clearance): with touch the blocked insertion is felt and the spiral search finds the hole; without
+// touch the expert pushes once at its planned pose and stays blocked.
+TEST(SimPeg, SearchFindsADisplacedHole) {
+  const TaskConfig t = TaskConfig::load(kTask);
+  PegInsertionEnv env(t, make_effector(t, registry()), false);
+  for (const bool touch : {true, false}) {
+    env.reset("square_peg", 8, 4);
+    mjModel* m = env.scene().model();
+    m->body_pos[3 * env.scene().body("hole_block")] += 0.0012;
+    env.scene().forward();
+    PegExpert expert(env, {touch, 8, 3});
+    while (!env.done() && env.steps() < 700) env.step(expert.act(env));
+    EXPECT_EQ(env.success(), touch) << "touch " << touch << ", phase " << expert.phase() << ", " << env.failure();
+    if (touch) EXPECT_GE(expert.insert_retries(), 1);
+    else EXPECT_EQ(expert.insert_retries(), 0);
+  }
+}
+
 // The wrist image is blank exactly while the TCP is within wrist_occlusion.height above the hole's
 // top and wrist_occlusion.radius of its axis; the base camera is never blanked.
 TEST(SimPeg, WristOcclusionRule) {
