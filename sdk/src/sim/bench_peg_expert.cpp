@@ -196,12 +196,13 @@ Eigen::VectorXd PegExpert::act(const PegInsertionEnv& env) {
   const double seen_width = peg.grasp_width();
   const std::array<double, 2> f = env.pad_normal_forces();
   ++I.timer;
-  auto regrasp = [&] {
+  // A failed grasp: open (after setting the peg back down where it was grasped, when it may still
+  // hang in the fingers), rise, re-plan from where the peg is now.
+  auto regrasp = [&](bool set_down) {
     ++I.grasp_retries;
     I.force *= 1.5;
-    // Set the peg back down where it was grasped (it may still hang in the fingers), then open.
     I.goal = I.p;
-    I.goal.z() = I.grasp_z;
+    if (set_down) I.goal.z() = I.grasp_z;
     I.go(Phase::Reopen);
   };
   switch (I.phase) {
@@ -222,7 +223,7 @@ Eigen::VectorXd PegExpert::act(const PegInsertionEnv& env) {
         if (!both) I.width = std::max(0.0, I.width - I.close_rate);
         if (both && I.timer > 3) I.start_lift(env);
         else if (env.gripper_width() < seen_width - 0.012 && std::max(f[0], f[1]) < kContact && I.grasp_retries < I.opt.max_retries)
-          regrasp();  // closed past the peg without feeling it: a missed grasp
+          regrasp(false);  // closed past the peg without feeling it: a missed grasp
       } else {
         const double target = std::max(0.0, seen_width - I.squeeze);
         I.width = std::max(target, I.width - I.close_rate);
@@ -235,7 +236,7 @@ Eigen::VectorXd PegExpert::act(const PegInsertionEnv& env) {
         const double tcp_rise = env.tcp_pose().translation().z() - I.lift_tcp_z0;
         const bool held = f[0] >= kContact && f[1] >= kContact && peg_rise > 0.9 * tcp_rise;
         if (I.opt.touch && !held && I.grasp_retries < I.opt.max_retries) {
-          regrasp();
+          regrasp(true);
           break;
         }
         // What the expert believes about the peg in the hand: its bottom `below` the TCP as
@@ -255,7 +256,7 @@ Eigen::VectorXd PegExpert::act(const PegInsertionEnv& env) {
       break;
     case Phase::Transport:
       if (I.opt.touch && std::max(f[0], f[1]) < kContact && I.grasp_retries < I.opt.max_retries) {
-        regrasp();  // dropped on the way
+        regrasp(false);  // dropped on the way
         break;
       }
       if (I.move(env, dt, I.speed)) {
