@@ -245,24 +245,3 @@ TEST(SimPeg, WristOcclusionRule) {
 
 }  // namespace
 }  // namespace vtla::bench
-
-namespace vtla::bench {
-namespace {
-// Development sweep (not run by default): VTLA_PEG_N episodes over the three pegs, touch from
-// VTLA_PEG_TOUCH (default on), one line per episode.
-TEST(SimPeg, DISABLED_Sweep) {
-  const TaskConfig t = TaskConfig::load(kTask);
-  PegInsertionEnv env(t, make_effector(t, registry()), false);
-  const int n = std::getenv("VTLA_PEG_N") ? std::atoi(std::getenv("VTLA_PEG_N")) : 6;
-  const bool touch = !std::getenv("VTLA_PEG_TOUCH") || std::string(std::getenv("VTLA_PEG_TOUCH")) != "off";
-  int ok = 0;
-  for (const EpisodePlan& p : plan_episodes(t, {"square_peg", "triangle_peg", "round_peg"}, n, 0)) {
-    const EpisodeMetrics m = run_expert_episode(env, p.object, p.seed, p.cell, {touch, p.seed, 3});
-    ok += m.success;
-    std::printf("episode %d %s success %d steps %d retries %d %s\n", p.index, p.object.c_str(), int(m.success), m.completion_steps,
-                m.retries, m.failure.c_str());
-  }
-  std::printf("success %d / %d\n", ok, n);
-}
-}  // namespace
-}  // namespace vtla::bench
