@@ -18,3 +18,8 @@ add_dependencies(test_sim_bench vtla_cli vtla_plugin_parallel_gripper)
 # a seeded scripted-expert episode that succeeds and records its tactile group.
 vtla_add_test(test_sim_hand SOURCES test_sim_hand.cpp LINK vtla::vtla)
 add_dependencies(test_sim_hand vtla_plugin_dexterous_hand)
+
+# peg_insertion: clearances from the compiled geometry, the walls under load, task-file errors,
+# a seeded expert insertion, the wrist-camera occlusion rule.
+vtla_add_test(test_sim_peg SOURCES test_sim_peg.cpp LINK vtla::vtla mujoco::mujoco)
+add_dependencies(test_sim_peg vtla_plugin_parallel_gripper)
