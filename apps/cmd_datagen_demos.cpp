@@ -1,11 +1,14 @@
 // vtla datagen demos: scripted-expert demonstrations of a benchmark task, recorded in the episode
-// format (docs/data.md) through the atomic EpisodeWriter.
+// format (docs/data.md) through the atomic EpisodeWriter, over a worker pool: episodes are appended
+// in plan order, so the file does not depend on the number of workers.
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
 #include "vtla/bench.hpp"
+#include "vtla/bench_pool.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::cli {
@@ -14,7 +17,7 @@ namespace {
 
 struct DemoArgs {
   std::string task = "pick_place_gripper", out, objects;
-  int n = 0;
+  int n = 0, workers = 0;
   uint64_t seed = 0;
   bool no_render = false, quiet = false;
 };
@@ -34,31 +37,30 @@ void demos(const DemoArgs& a) {
     }
   }
   const int n = a.n > 0 ? a.n : 40 * static_cast<int>(chosen.size());  // the paper's 40 per object
-  const auto env = bench::make_env(task, bench::make_effector(task, default_registry()), !a.no_render);
+  const auto effector = bench::make_effector(task, default_registry());
   EpisodeWriter writer(a.out, {"mujoco 2.2 " + task.name + " (scripted expert)", 0});
   // Failed demonstrations are not kept: plan up to 3n episodes and stop at n successes.
   const std::vector<bench::EpisodePlan> plan = bench::plan_episodes(task, chosen, 3 * n, a.seed);
+  bench::PoolSpec spec;
+  spec.workers = a.workers > 0 ? a.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  spec.record = true;
+  spec.make_env = [&](int) { return bench::make_env(task, effector, !a.no_render); };
+  spec.make_controller = [](int) { return bench::make_expert({true, 0, 3}); };
   ProgressBar bar("demos");
   int kept = 0, tried = 0;
   int64_t steps = 0;
-  for (const auto& p : plan) {
-    if (kept >= n) break;
+  bench::run_pool(plan, spec, [&](bench::EpisodeResult& r) {
     ++tried;
-    Episode ep;
-    try {
-      const bench::EpisodeMetrics m = bench::run_expert_episode(*env, p.object, p.seed, p.cell, {true, p.seed, 3}, &ep);
-      if (m.success) {
-        writer.append(ep);
-        ++kept;
-        steps += ep.length();
-      } else if (!a.quiet) {
-        std::cerr << "\nepisode " << p.index << " (" << p.object << ") failed: " << m.failure << "; not kept\n";
-      }
-    } catch (const Error& e) {
-      if (!a.quiet) std::cerr << "\nepisode " << p.index << " (" << p.object << ") failed: " << e.what() << "; not kept\n";
+    if (r.metrics.success) {
+      writer.append(*r.episode);
+      ++kept;
+      steps += r.episode->length();
+    } else if (!a.quiet) {
+      std::cerr << "\nepisode " << r.plan.index << " (" << r.plan.object << ") failed: " << r.metrics.failure << "; not kept\n";
     }
-    if (!a.quiet) bar.update(static_cast<size_t>(kept), static_cast<size_t>(n), p.object);
-  }
+    if (!a.quiet) bar.update(static_cast<size_t>(kept), static_cast<size_t>(n), r.plan.object);
+    return kept < n;
+  });
   if (kept < n)
     throw Error("vtla datagen demos", "only " + std::to_string(kept) + " of " + std::to_string(n) + " demonstrations succeeded in " +
                                           std::to_string(tried) + " episodes; nothing written");
@@ -77,6 +79,8 @@ void add_datagen_demos(CLI::App& datagen) {
   c->add_option("--out", a->out, "Output episode file (.h5), written atomically")->required();
   c->add_option("--seed", a->seed, "Seed: the same seed gives the same file");
   c->add_option("--objects", a->objects, "Comma-separated object ids (default: the task's training objects)");
+  c->add_option("--workers", a->workers, "Worker threads, each with its own environment (default: the hardware threads)")
+      ->check(CLI::Range(1, 256));
   c->add_flag("--no-render", a->no_render, "Record without camera images");
   c->add_flag("--quiet", a->quiet, "No progress bar");
   c->callback([a] { demos(*a); });

@@ -1,14 +1,27 @@
-// vtla rollout: runs a policy on a benchmark task for N seeded episodes and writes metrics.csv and
-// summary.md (docs/sim.md, "Metrics"), both atomically. A failed, diverged or erroring episode is a
-// recorded failure with its reason, never an abort. Policies: `expert` (the scripted expert).
+// vtla rollout: runs a policy on a benchmark task for N seeded episodes over a worker pool and
+// writes metrics.csv and summary.md (docs/sim.md, "Metrics"), both atomically; optionally an MP4
+// per episode (both cameras, tactile inset), a trajectory plot and a tactile strip. A failed,
+// diverged or erroring episode is a recorded failure with its reason, never an abort. Policies:
+// `expert` (the scripted expert) or a variant config / checkpoint directory (a learned policy
+// executing action chunks, replanning every --execute-horizon steps).
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
 #include "vtla/bench.hpp"
+#include "vtla/bench_media.hpp"
+#include "vtla/bench_policy.hpp"
+#include "vtla/bench_pool.hpp"
+#include "vtla/composition.hpp"
 #include "vtla/core/error.hpp"
+#include "vtla/policy.hpp"
+#include "vtla/sim.hpp"
+
+namespace fs = std::filesystem;
 
 namespace vtla::cli {
 
@@ -19,6 +32,19 @@ struct RolloutArgs {
   int episodes = 10;
   uint64_t seed = 0;
   bool quiet = false;
+  // Pool and LibTorch.
+  int workers = 0, threads = 0;
+  // Learned policies.
+  std::string weights, scale;
+  std::vector<std::string> sets;
+  bool random_init = false;
+  int execute_horizon = 0, flow_steps = 0;
+  // Task overrides.
+  int max_steps = 0, image_size = 0;
+  // Pictures.
+  std::string video;
+  bool plot = false, strip = false;
+  int media_episodes = 3;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -33,10 +59,46 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+// A variant config (composed, --random-init or its init: sources) or a checkpoint directory, as
+// `vtla act` loads them; --weights loads a checkpoint's weights and norm stats on top.
+std::shared_ptr<Policy> load_policy(const RolloutArgs& a) {
+  auto p = [&] {
+    if (fs::is_directory(a.policy)) return Policy::load(a.policy, default_registry());
+    if (!fs::exists(a.policy))
+      throw Error("vtla rollout --policy", "'" + a.policy + "' is neither 'expert', a variant config nor a checkpoint directory");
+    PolicyOptions o;
+    o.scale = a.scale;
+    o.overrides = a.sets;
+    if (a.random_init) o.overrides.push_back("runtime.seed=" + std::to_string(a.seed));
+    o.random_init = a.random_init || !a.weights.empty();
+    return Policy::from_config(a.policy, default_registry(), o);
+  }();
+  if (!a.weights.empty()) {
+    Policy ckpt = Policy::load(a.weights, default_registry());
+    p.load_state_dict(ckpt.state_dict(), true);
+    if (ckpt.norm_stats()) p.set_norm_stats(*ckpt.norm_stats());
+  }
+  return std::make_shared<Policy>(std::move(p));
+}
+
+// The square camera size the policy reads (0 when it reads no camera).
+int policy_image_size(const Policy& p) {
+  for (const auto& k : p.observation_keys())
+    if (k.key.rfind("images/", 0) == 0 && k.shape.size() == 3) return static_cast<int>(k.shape[0]);
+  return 0;
+}
+
+std::string media_name(const bench::EpisodePlan& p, const std::string& ext) {
+  char b[32];
+  std::snprintf(b, sizeof b, "episode_%04d_", p.index);
+  return b + p.object + ext;
+}
+
 void rollout(const RolloutArgs& a) {
-  if (a.policy != "expert")
-    throw Error("vtla rollout --policy", "'" + a.policy + "': only 'expert' is supported so far (learned policies: not yet)");
-  const bench::TaskConfig task = bench::TaskConfig::load(bench::find_task(a.task));
+  const bool expert = a.policy == "expert";
+  if (!expert && a.touch != "on") throw Error("vtla rollout --expert-touch", "applies to --policy expert only");
+  bench::TaskConfig task = bench::TaskConfig::load(bench::find_task(a.task));
+  if (a.max_steps > 0) task.max_steps = a.max_steps;
   std::vector<std::string> objects;
   if (a.objects.empty()) {
     objects = task.object_names(false);
@@ -44,29 +106,85 @@ void rollout(const RolloutArgs& a) {
   } else {
     for (const auto& o : split(a.objects)) objects.push_back(task.object(o).name);
   }
-  std::filesystem::create_directories(a.out);
-  const auto env = bench::make_env(task, bench::make_effector(task, default_registry()), false);
-  const bool touch = a.touch == "on";
+  const int hw = std::max(1u, std::thread::hardware_concurrency());
+  // The scripted expert is cheap to copy per worker; a learned policy is loaded once per worker and
+  // runs LibTorch's own threads, so it defaults to one worker.
+  const int workers = std::max(1, std::min(a.workers > 0 ? a.workers : (expert ? hw : 1), a.episodes));
+  const int threads = a.threads > 0 ? a.threads : std::max(1, hw / workers);
+
+  std::vector<std::shared_ptr<Policy>> policies;
+  int image = a.image_size;
+  if (!expert) {
+    for (int w = 0; w < workers; ++w) policies.push_back(load_policy(a));
+    if (!image) image = policy_image_size(*policies[0]);  // render what the policy reads
+    apply_runtime({"cpu", "float32", threads, 0});
+  }
+  if (image > 0) task.image_width = task.image_height = image;
+  const bool render = !a.video.empty() || (!expert && policy_image_size(*policies[0]) > 0);
+  const auto effector = bench::make_effector(task, default_registry());
+  const bench::PolicyControllerOptions pco{a.execute_horizon, a.flow_steps, a.seed};
+  const auto plan = bench::plan_episodes(task, objects, a.episodes, a.seed);
+
+  auto make_env = [&](int) { return bench::make_env(task, effector, render); };
+  if (render || !expert) {
+    // Fail once, clearly, before any episode: no EGL for the cameras (the renderer is made at the
+    // first reset), or a policy that cannot drive this task.
+    const auto env = make_env(0);
+    try {
+      env->reset(plan[0].object, plan[0].seed, plan[0].cell);
+    } catch (const sim::EglError& e) {
+      throw Error("vtla rollout", std::string(a.video.empty() ? "the policy reads camera images" : "--video") +
+                                      ", which needs headless EGL rendering: " + e.what());
+    }
+    if (!expert) bench::check_policy_fits(*policies[0], *env);
+  }
+  fs::create_directories(a.out);
+  const bool video_file = !a.video.empty() && fs::path(a.video).extension() == ".mp4";
+  if (!a.video.empty() && !video_file) fs::create_directories(a.video);
+  if (a.plot) fs::create_directories(fs::path(a.out) / "plots");
+  if (a.strip) fs::create_directories(fs::path(a.out) / "tactile");
+
+  bench::PoolSpec spec;
+  spec.workers = workers;
+  spec.make_env = make_env;
+  spec.make_controller = [&](int w) -> std::unique_ptr<bench::Controller> {
+    if (expert) return bench::make_expert({a.touch == "on", 0, 3});
+    return std::make_unique<bench::PolicyController>(policies[static_cast<size_t>(w)], pco);
+  };
+  const int media_n = video_file ? 1 : (a.media_episodes > 0 ? a.media_episodes : a.episodes);
+  if (!a.video.empty() || a.plot || a.strip)
+    spec.make_recorder = [&](const bench::EpisodePlan& p) -> std::unique_ptr<bench::EpisodeRecorder> {
+      if (p.index >= media_n) return nullptr;
+      bench::MediaOptions m;
+      if (!a.video.empty()) m.video = video_file ? a.video : (fs::path(a.video) / media_name(p, ".mp4")).string();
+      if (a.plot) m.plot = (fs::path(a.out) / "plots" / media_name(p, ".png")).string();
+      if (a.strip) m.tactile_strip = (fs::path(a.out) / "tactile" / media_name(p, ".png")).string();
+      m.title = task.name + " episode " + std::to_string(p.index) + " (" + p.object + ")";
+      return bench::make_episode_media(task, m);
+    };
+
+  std::string policy_text = expert ? "expert (touch " + a.touch + ")" : fs::path(a.policy).filename().string();
+  if (!expert) {
+    const int k = a.execute_horizon > 0 ? a.execute_horizon : static_cast<int>(policies[0]->horizon());
+    policy_text += ", executing " + std::to_string(k) + " of " + std::to_string(policies[0]->horizon()) +
+                   " actions per chunk, LibTorch threads " + std::to_string(threads);
+  }
+  if (!a.quiet)
+    std::cerr << "rollout: " << task.name << ", policy " << policy_text << ", " << a.episodes << " episodes on " << workers
+              << " worker" << (workers > 1 ? "s" : "") << "\n";
+
   std::vector<bench::EpisodeMetrics> rows;
   ProgressBar bar("episodes");
-  for (const auto& p : bench::plan_episodes(task, objects, a.episodes, a.seed)) {
-    bench::EpisodeMetrics m;
-    try {
-      m = bench::run_expert_episode(*env, p.object, p.seed, p.cell, {touch, p.seed, 3});
-    } catch (const std::exception& e) {
-      m = bench::EpisodeMetrics{};
-      m.object = p.object;
-      m.failure = std::string("error: ") + e.what();
-    }
-    m.episode = p.index;
-    rows.push_back(m);
-    if (!a.quiet) bar.update(rows.size(), static_cast<size_t>(a.episodes), p.object + (m.success ? " ok" : " fail"));
-  }
-  bench::write_text_atomic((std::filesystem::path(a.out) / "metrics.csv").string(), bench::metrics_csv(rows));
-  const std::string title = task.name + ": policy " + a.policy + " (touch " + a.touch + "), " + std::to_string(a.episodes) +
-                            " episodes, seed " + std::to_string(a.seed);
+  bench::run_pool(plan, spec, [&](bench::EpisodeResult& r) {
+    rows.push_back(r.metrics);
+    if (!a.quiet) bar.update(rows.size(), static_cast<size_t>(a.episodes), r.plan.object + (r.metrics.success ? " ok" : " fail"));
+    return true;
+  });
+  bench::write_text_atomic((fs::path(a.out) / "metrics.csv").string(), bench::metrics_csv(rows));
+  const std::string title = task.name + ": policy " + policy_text + ", " + std::to_string(a.episodes) + " episodes, seed " +
+                            std::to_string(a.seed);
   const std::string summary = bench::summary_markdown(rows, title);
-  bench::write_text_atomic((std::filesystem::path(a.out) / "summary.md").string(), summary);
+  bench::write_text_atomic((fs::path(a.out) / "summary.md").string(), summary);
   std::cout << summary;
 }
 
@@ -76,12 +194,33 @@ void add_rollout_command(CLI::App& app) {
   auto a = std::make_shared<RolloutArgs>();
   auto* c = app.add_subcommand("rollout", "Run a policy on a benchmark task; write metrics.csv and summary.md");
   c->add_option("--task", a->task, "Task name (configs/tasks/<name>.yaml) or file")->capture_default_str();
-  c->add_option("--policy", a->policy, "Policy: expert")->required();
+  c->add_option("--policy", a->policy, "expert, a variant config or a checkpoint directory")->required();
   c->add_option("--episodes", a->episodes, "Episodes (objects cycle, then grid cells)")->check(CLI::Range(1, 1000000))->capture_default_str();
   c->add_option("--out", a->out, "Output directory")->required();
-  c->add_option("--seed", a->seed, "Seed of the episode plan");
+  c->add_option("--seed", a->seed, "Seed of the episode plan (and of a learned policy's noise / random init)");
   c->add_option("--expert-touch", a->touch, "The expert's tactile/contact checks")->check(CLI::IsMember({"on", "off"}))->capture_default_str();
   c->add_option("--objects", a->objects, "Comma-separated object ids (default: all, training then unseen)");
+  c->add_option("--workers", a->workers,
+                "Worker threads, each with its own environment (default: the hardware threads for the expert, 1 for a learned policy)")
+      ->check(CLI::Range(1, 256));
+  c->add_option("--threads", a->threads, "LibTorch (and OpenBLAS) intra-op threads (default: hardware threads / workers)")
+      ->check(CLI::Range(1, 256));
+  c->add_option("--execute-horizon", a->execute_horizon,
+                "Actions executed from each predicted chunk before replanning (default 0: the whole chunk)")
+      ->check(CLI::Range(0, 100000));
+  c->add_option("--flow-steps", a->flow_steps, "Flow/diffusion steps per chunk (default: the head's)")->check(CLI::Range(0, 10000));
+  c->add_option("--weights", a->weights, "Checkpoint directory whose weights (and norm stats) to load");
+  c->add_option("--scale", a->scale, "tiny | paper (swaps the variant's scale file)");
+  c->add_option("--set", a->sets, "Override a.b.c=value in the variant config, repeatable");
+  c->add_flag("--random-init", a->random_init, "Compose the variant with fresh weights (seeded by --seed)");
+  c->add_option("--max-steps", a->max_steps, "Override the task's max_steps (short test episodes)")->check(CLI::Range(1, 1000000));
+  c->add_option("--image-size", a->image_size, "Camera size in pixels (default: the policy's, else the task's)")->check(CLI::Range(8, 4096));
+  c->add_option("--video", a->video, "Directory for one MP4 per episode, or FILE.mp4 for the first episode (needs EGL)");
+  c->add_flag("--plot", a->plot, "Trajectory plots (TCP X/Y/Z, gripper) in OUT/plots/");
+  c->add_flag("--tactile-strip", a->strip, "Tactile-image strips over each episode in OUT/tactile/");
+  c->add_option("--media-episodes", a->media_episodes, "Episodes that get videos/plots/strips, from the first (0 = all)")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
   c->add_flag("--quiet", a->quiet, "No progress bar");
   c->callback([a] { rollout(*a); });
 }

@@ -250,7 +250,9 @@ class VTLA_API SceneBuilder {
   // One of the project's URDFs (compiled like Scene::load_urdf, written back as MJCF by MuJoCo's
   // mj_saveLastXML, its bodies and assets merged in) under a mount body `mount` at pos/quat: Fixed
   // welds it there, Mocap makes the mount a mocap body the program moves (set_mocap_pose). Names of
-  // the robot's links, joints and geoms are kept as they are. Errors name the URDF file.
+  // the robot's links, joints and geoms are kept as they are. Errors name the URDF file. The load
+  // and the save hold the process-wide model-parse lock every Scene load takes, so scenes may be
+  // assembled on several threads at once.
   SceneBuilder& robot(const std::string& urdf, const std::string& mount, const Vec3& pos = {0, 0, 0},
                       const Quat& quat = {1, 0, 0, 0}, BodyMotion motion = BodyMotion::Fixed);
   // Raw MJCF appended to a top-level section: asset, worldbody, actuator, sensor, equality,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include "egl_context.hpp"
 #include "scene_impl.hpp"
@@ -60,6 +61,10 @@ void Renderer::attach(Scene& scene) {
   mjv_defaultScene(&I.scn);
   mjr_defaultContext(&I.con);
   try {
+    // mjr_makeContext loads OpenGL's function pointers into MuJoCo's process-wide table: renderers
+    // made on several threads (worker pools, one context each) take turns here.
+    static std::mutex setup;
+    std::lock_guard<std::mutex> guard(setup);
     mjv_makeScene(m, &I.scn, 2000);
     I.have_scn = true;
     mjr_makeContext(m, &I.con, mjFONTSCALE_100);

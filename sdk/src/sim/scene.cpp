@@ -1,5 +1,6 @@
 // Scene: one compiled MuJoCo model and its data. Loading goes through mj_loadXML, which parses
-// MJCF or URDF and compiles; its error buffer becomes a vtla::Error naming the file. Stepping
+// MJCF or URDF and compiles; its error buffer becomes a vtla::Error naming the file. Loads are
+// serialised process-wide (detail::model_parse_mutex): scenes may be made on any thread. Stepping
 // records MuJoCo's warnings instead of letting them pass unseen.
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,11 @@
 namespace vtla::sim {
 
 namespace detail {
+
+std::recursive_mutex& model_parse_mutex() {
+  static std::recursive_mutex lock;
+  return lock;
+}
 
 std::string object_name(const mjModel* m, mjtObj type, int id) {
   const char* n = mj_id2name(m, type, id);
@@ -63,6 +69,7 @@ mjModel* compile(const char* file, const mjVFS* vfs, const std::string& source) 
   char err[2048] = {0};
   mjModel* m = nullptr;
   try {
+    std::lock_guard<std::recursive_mutex> guard(detail::model_parse_mutex());
     m = mj_loadXML(file, vfs, err, sizeof(err));
   } catch (const Error& e) {
     throw Error(source, "MuJoCo could not load the model: " + e.message());

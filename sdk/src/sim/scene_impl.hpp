@@ -3,6 +3,7 @@
 // the warnings the process-wide handler recorded while this scene ran.
 #include <mujoco/mujoco.h>
 
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ struct Scene::Impl {
 };
 
 namespace detail {
+// MuJoCo's XML parser keeps the model it parsed last in a process-wide slot (mj_saveLastXML writes
+// it back), so every mj_loadXML and the save that follows a load hold this lock: scenes can then be
+// loaded on several threads at once (worker pools), each save seeing its own load. Recursive, as
+// urdf_as_mjcf holds it across the load it makes.
+std::recursive_mutex& model_parse_mutex();
 // A name from MuJoCo's name table ("" when unnamed).
 std::string object_name(const mjModel* m, mjtObj type, int id);
 // The id of a named object, or Error "<source>: unknown <what> 'name' (has: a, b, c)".

@@ -1,9 +1,9 @@
 // A URDF turned into MJCF by MuJoCo itself: compile it as Scene::load_urdf does (pads kept as their
 // own bodies), write the compiled model back with mj_saveLastXML, and cut out the <asset> and
 // <worldbody> contents so SceneBuilder can place them in a larger scene. mj_saveLastXML writes the
-// model MuJoCo parsed last in this process, so compiling and saving hold one lock (a Scene loaded
-// concurrently on another thread outside this function could still interleave: assemble scenes on
-// one thread).
+// model MuJoCo parsed last in this process, so compiling and saving hold the process-wide parse
+// lock that every Scene load takes too (detail::model_parse_mutex): no load on another thread can
+// come between them, and scenes may be assembled on several threads at once.
 #include <unistd.h>
 
 #include <cstdio>
@@ -32,8 +32,7 @@ std::string inner(const std::string& xml, const std::string& tag) {
 }  // namespace
 
 MjcfParts urdf_as_mjcf(const std::string& urdf_path) {
-  static std::mutex lock;
-  std::lock_guard<std::mutex> guard(lock);
+  std::lock_guard<std::recursive_mutex> guard(model_parse_mutex());
   Scene robot = Scene::load_urdf(urdf_path);
   namespace fs = std::filesystem;
   const fs::path tmp = fs::temp_directory_path() / ("vtla_urdf_" + std::to_string(::getpid()) + "_" +

@@ -13,3 +13,11 @@ add_dependencies(test_sim_objtac vtla_cli)
 # that succeeds for a fixed seed, and `vtla datagen demos --n 2` read back by the episode reader.
 vtla_add_test(test_sim_bench SOURCES test_sim_bench.cpp LINK vtla::vtla)
 add_dependencies(test_sim_bench vtla_cli vtla_plugin_parallel_gripper)
+
+# Rollout infrastructure: the worker pool (plan order, equal to a sequential run, recorded
+# failures), episode videos / plots / tactile strips (OpenCV reads the MP4 back), the learned-policy
+# controller (tiny OmniVTLA at random init) and `vtla rollout` end to end.
+vtla_add_test(test_sim_rollout SOURCES test_sim_rollout.cpp LINK vtla::vtla ${OpenCV_LIBS})
+target_include_directories(test_sim_rollout PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_dependencies(test_sim_rollout vtla_cli vtla_plugin_parallel_gripper vtla_plugin_dexterous_hand vtla_plugin_vit
+  vtla_plugin_text vtla_plugin_dual vtla_plugin_prefix_transformer vtla_plugin_flow_matching)
