@@ -97,8 +97,10 @@ void panel(cv::Mat& m, cv::Rect box, const std::vector<Line>& lines, const std::
   rot.copyTo(m(cv::Rect(box.x - 84, box.y, rot.cols, rot.rows)));
   if (xlabel) text(m, "control step (30 Hz)", {box.x + box.width / 2 - 70, box.y + box.height + 40}, 0.45);
   int ly = box.y + 18;
+  const int lx = box.x + box.width - 160;
+  cv::rectangle(m, cv::Rect(lx - 6, box.y + 4, 162, 18 * static_cast<int>(lines.size()) + 6), kWhite, cv::FILLED);
+  cv::rectangle(m, cv::Rect(lx - 6, box.y + 4, 162, 18 * static_cast<int>(lines.size()) + 6), kGrey, 1);
   for (const auto& l : lines) {
-    const int lx = box.x + box.width - 150;
     cv::line(m, {lx, ly - 4}, {lx + 24, ly - 4}, l.colour, 2, cv::LINE_AA);
     text(m, l.label, {lx + 30, ly}, 0.42);
     ly += 18;
@@ -110,7 +112,10 @@ class EpisodeMedia : public EpisodeRecorder {
   EpisodeMedia(const TaskConfig& task, MediaOptions o) : task_(task), o_(std::move(o)) {
     if (!o_.video.empty() || !o_.tactile_strip.empty()) {
       layout_ = tactile::TactileLayout::load(task.layout);
+      // Pictures for people: each frame normalised to its own range (NormMode::PerFrame), so a
+      // few newtons of grip show against the sensor's much larger fixed range; no contact stays dark.
       image_ = tactile::default_options(layout_);
+      image_.mode = tactile::NormMode::PerFrame;
     }
     if (o_.strip_frames < 1) throw Error("tactile strip", "strip_frames must be at least 1");
   }

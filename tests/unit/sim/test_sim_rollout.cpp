@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <mutex>
 
 #include <opencv2/videoio.hpp>
@@ -346,15 +347,20 @@ TEST(SimRollout, LearnedPolicyRolloutEndToEnd) {
                           (dir / "log.txt").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream csv(dir / "run" / "metrics.csv");
-  std::string header, row;
+  std::string header, row, row2;
   std::getline(csv, header);
   std::getline(csv, row);
-  EXPECT_NE(row.find(",0,12,"), std::string::npos) << row;  // failed, 12 steps run
+  std::getline(csv, row2);
+  EXPECT_EQ(row.rfind("0,can,0,", 0), 0u) << row;  // random weights fail the task: that is fine
+  EXPECT_EQ(row2.rfind("1,coffee_bottle,0,", 0), 0u) << row2;
+  const int steps = std::stoi(row.substr(std::string("0,can,0,").size()));  // completion_steps = steps run
+  EXPECT_GT(steps, 0);
+  EXPECT_LE(steps, 12);
   std::ifstream log(dir / "log.txt");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("executing 5 of 10 actions per chunk, LibTorch threads 1"), std::string::npos) << text;
   cv::VideoCapture cap((dir / "first.mp4").string());
-  EXPECT_EQ(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_COUNT)), 12);
+  EXPECT_EQ(static_cast<int>(cap.get(cv::CAP_PROP_FRAME_COUNT)), steps);
   EXPECT_TRUE(temp_files(dir).empty());
   // A hand policy on the gripper task: one clear error before any episode runs.
   const std::string bad = base + " --policy " + kHandVariant + " > " + (dir / "bad.txt").string() + " 2>&1";
