@@ -1,6 +1,7 @@
 // vtla datagen demos: scripted-expert demonstrations of a benchmark task, recorded in the episode
 // format (docs/data.md) through the atomic EpisodeWriter, over a worker pool: episodes are appended
 // in plan order, so the file does not depend on the number of workers.
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -23,6 +24,10 @@ struct DemoArgs {
 };
 
 void demos(const DemoArgs& a) {
+  // llvmpipe's raster threads cost more than they give on 64-96 px frames (bench_sim: 250 -> 305
+  // steps/s per core with both cameras, and they defeat the worker pool): one per context unless
+  // the caller chose. Read when EGL first initialises Mesa, so set before any environment exists.
+  setenv("LP_NUM_THREADS", "1", /*overwrite=*/0);
   const bench::TaskConfig task = bench::TaskConfig::load(bench::find_task(a.task));
   const std::vector<std::string> objects =
       a.objects.empty() ? task.object_names(false) : std::vector<std::string>();

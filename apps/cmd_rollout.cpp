@@ -6,6 +6,7 @@
 // executing action chunks, replanning every --execute-horizon steps).
 #include <cstdio>
 #include <filesystem>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -95,6 +96,10 @@ std::string media_name(const bench::EpisodePlan& p, const std::string& ext) {
 }
 
 void rollout(const RolloutArgs& a) {
+  // llvmpipe's raster threads cost more than they give on 64-96 px frames (bench_sim: 250 -> 305
+  // steps/s per core with both cameras, and they defeat the worker pool): one per context unless
+  // the caller chose. Read when EGL first initialises Mesa, so set before any environment exists.
+  setenv("LP_NUM_THREADS", "1", /*overwrite=*/0);
   const bool expert = a.policy == "expert";
   if (!expert && a.touch != "on") throw Error("vtla rollout --expert-touch", "applies to --policy expert only");
   bench::TaskConfig task = bench::TaskConfig::load(bench::find_task(a.task));

@@ -3,6 +3,7 @@
 // cameras rendered every step at 96 x 96 (what a camera policy reads), and the worker pool's
 // speed-up, 1 vs 2 workers on the same episode plan in the same run.
 #include <chrono>
+#include <cstdlib>
 
 #include <benchmark/benchmark.h>
 
@@ -13,6 +14,9 @@
 namespace {
 
 using namespace vtla;
+
+// As `vtla rollout` does: one llvmpipe raster thread per context (see apps/cmd_rollout.cpp).
+const bool kOneRasterThread = [] { return setenv("LP_NUM_THREADS", "1", /*overwrite=*/0) == 0; }();
 
 PluginRegistry& registry() {
   static PluginRegistry* r = [] {
@@ -59,7 +63,8 @@ void BM_EnvStep(benchmark::State& state) {
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.SetLabel(render ? "base + wrist rendered at 96x96 every step" : "no rendering");
 }
-BENCHMARK(BM_EnvStep)->ArgName("render")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(5.0);
+// Process CPU time: llvmpipe renders on its own threads, which count against the core budget.
+BENCHMARK(BM_EnvStep)->ArgName("render")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(5.0)->MeasureProcessCPUTime();
 
 // The same plan (4 expert episodes of at most 150 steps, scenes built at every reset as in a
 // rollout) on 1 then 2 workers; steps/s of each and the ratio as counters.
@@ -98,3 +103,4 @@ void BM_PoolSpeedup(benchmark::State& state) {
 BENCHMARK(BM_PoolSpeedup)->ArgName("render")->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
+BENCHMARK_MAIN();

@@ -105,6 +105,10 @@ void ArmRig::load(const std::string& xml) {
   for (int g = 0; g < m->ngeom; ++g)
     if (is_robot_body(m->geom_bodyid[g])) m->geom_friction[3 * g] = 0.3;
   rig_ = std::make_unique<sim::TactileRig>(*scene_, layout_);
+  // No multisampling for the cameras: on llvmpipe 4x MSAA (MuJoCo's default) doubles the cost of
+  // a 96 px frame (bench_sim: 160 -> 325 steps/s per core with both cameras), and a policy's
+  // 64-96 px input gains nothing from smoothed edges. Read by mjr_makeContext (renderer set-up).
+  m->vis.quality.offsamples = 0;
   if (render_) {
     if (!renderer_) renderer_ = std::make_unique<sim::Renderer>(*scene_, task_.image_width, task_.image_height);
     else renderer_->attach(*scene_);
