@@ -1,11 +1,15 @@
 // vtla datagen demos: scripted-expert demonstrations of a benchmark task, recorded in the episode
-// format (docs/data.md) through the atomic EpisodeWriter.
+// format (docs/data.md) through the atomic EpisodeWriter, over a worker pool: episodes are appended
+// in plan order, so the file does not depend on the number of workers.
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
 #include "vtla/bench.hpp"
+#include "vtla/bench_pool.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::cli {
@@ -14,12 +18,16 @@ namespace {
 
 struct DemoArgs {
   std::string task = "pick_place_gripper", out, objects;
-  int n = 0;
+  int n = 0, workers = 0;
   uint64_t seed = 0;
   bool no_render = false, quiet = false;
 };
 
 void demos(const DemoArgs& a) {
+  // llvmpipe's raster threads cost more than they give on 64-96 px frames (bench_sim: 250 -> 305
+  // steps/s per core with both cameras, and they defeat the worker pool): one per context unless
+  // the caller chose. Read when EGL first initialises Mesa, so set before any environment exists.
+  setenv("LP_NUM_THREADS", "1", /*overwrite=*/0);
   const bench::TaskConfig task = bench::TaskConfig::load(bench::find_task(a.task));
   const std::vector<std::string> objects =
       a.objects.empty() ? task.object_names(false) : std::vector<std::string>();
@@ -35,31 +43,30 @@ void demos(const DemoArgs& a) {
   }
   // The paper's counts: 40 per object, 54 per peg (the task file's demos_per_object).
   const int n = a.n > 0 ? a.n : task.demos_per_object * static_cast<int>(chosen.size());
-  const auto env = bench::make_env(task, bench::make_effector(task, default_registry()), !a.no_render);
+  const auto effector = bench::make_effector(task, default_registry());
   EpisodeWriter writer(a.out, {"mujoco 2.2 " + task.name + " (scripted expert)", 0});
   // Failed demonstrations are not kept: plan up to 3n episodes and stop at n successes.
   const std::vector<bench::EpisodePlan> plan = bench::plan_episodes(task, chosen, 3 * n, a.seed);
+  bench::PoolSpec spec;
+  spec.workers = a.workers > 0 ? a.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  spec.record = true;
+  spec.make_env = [&](int) { return bench::make_env(task, effector, !a.no_render); };
+  spec.make_controller = [](int) { return bench::make_expert({true, 0, 3}); };
   ProgressBar bar("demos");
   int kept = 0, tried = 0;
   int64_t steps = 0;
-  for (const auto& p : plan) {
-    if (kept >= n) break;
+  bench::run_pool(plan, spec, [&](bench::EpisodeResult& r) {
     ++tried;
-    Episode ep;
-    try {
-      const bench::EpisodeMetrics m = bench::run_expert_episode(*env, p.object, p.seed, p.cell, {true, p.seed, 3}, &ep);
-      if (m.success) {
-        writer.append(ep);
-        ++kept;
-        steps += ep.length();
-      } else if (!a.quiet) {
-        std::cerr << "\nepisode " << p.index << " (" << p.object << ") failed: " << m.failure << "; not kept\n";
-      }
-    } catch (const Error& e) {
-      if (!a.quiet) std::cerr << "\nepisode " << p.index << " (" << p.object << ") failed: " << e.what() << "; not kept\n";
+    if (r.metrics.success) {
+      writer.append(*r.episode);
+      ++kept;
+      steps += r.episode->length();
+    } else if (!a.quiet) {
+      std::cerr << "\nepisode " << r.plan.index << " (" << r.plan.object << ") failed: " << r.metrics.failure << "; not kept\n";
     }
-    if (!a.quiet) bar.update(static_cast<size_t>(kept), static_cast<size_t>(n), p.object);
-  }
+    if (!a.quiet) bar.update(static_cast<size_t>(kept), static_cast<size_t>(n), r.plan.object);
+    return kept < n;
+  });
   if (kept < n)
     throw Error("vtla datagen demos", "only " + std::to_string(kept) + " of " + std::to_string(n) + " demonstrations succeeded in " +
                                           std::to_string(tried) + " episodes; nothing written");
@@ -78,6 +85,8 @@ void add_datagen_demos(CLI::App& datagen) {
   c->add_option("--out", a->out, "Output episode file (.h5), written atomically")->required();
   c->add_option("--seed", a->seed, "Seed: the same seed gives the same file");
   c->add_option("--objects", a->objects, "Comma-separated object ids (default: the task's training objects)");
+  c->add_option("--workers", a->workers, "Worker threads, each with its own environment (default: the hardware threads)")
+      ->check(CLI::Range(1, 256));
   c->add_flag("--no-render", a->no_render, "Record without camera images");
   c->add_flag("--quiet", a->quiet, "No progress bar");
   c->callback([a] { demos(*a); });

@@ -19,6 +19,14 @@ add_dependencies(test_sim_bench vtla_cli vtla_plugin_parallel_gripper)
 vtla_add_test(test_sim_hand SOURCES test_sim_hand.cpp LINK vtla::vtla)
 add_dependencies(test_sim_hand vtla_plugin_dexterous_hand)
 
+# Rollout infrastructure: the worker pool (plan order, equal to a sequential run, recorded
+# failures), episode videos / plots / tactile strips (OpenCV reads the MP4 back), the learned-policy
+# controller (tiny OmniVTLA at random init) and `vtla rollout` end to end.
+vtla_add_test(test_sim_rollout SOURCES test_sim_rollout.cpp LINK vtla::vtla ${OpenCV_LIBS})
+target_include_directories(test_sim_rollout PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_dependencies(test_sim_rollout vtla_cli vtla_plugin_parallel_gripper vtla_plugin_dexterous_hand vtla_plugin_vit
+  vtla_plugin_text vtla_plugin_dual vtla_plugin_prefix_transformer vtla_plugin_flow_matching)
+
 # peg_insertion: clearances from the compiled geometry, the walls under load, task-file errors,
 # a seeded expert insertion, the wrist-camera occlusion rule.
 vtla_add_test(test_sim_peg SOURCES test_sim_peg.cpp LINK vtla::vtla mujoco::mujoco)
