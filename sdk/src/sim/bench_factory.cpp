@@ -3,6 +3,7 @@
 
 #include "vtla/bench.hpp"
 #include "vtla/bench_pick_place.hpp"
+#include "vtla/bench_pick_place_soft.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::bench {
@@ -12,7 +13,7 @@ Controller::~Controller() = default;
 
 namespace {
 
-const char* const kKinds = "pick_place";
+const char* const kKinds = "pick_place, pick_place_soft";
 
 // pick_place(_soft): the pick-and-place expert, rebuilt every episode with the episode's seed.
 class PickPlaceExpertController : public Controller {
@@ -36,6 +37,28 @@ class PickPlaceExpertController : public Controller {
   std::unique_ptr<ScriptedExpert> expert_;
 };
 
+// pick_place_soft: the soft-object expert, rebuilt every episode with the episode's seed.
+class SoftPickPlaceExpertController : public Controller {
+ public:
+  explicit SoftPickPlaceExpertController(ExpertOptions o) : options_(o) {}
+  void reset(TaskEnv& env, uint64_t seed) override {
+    const auto* soft = dynamic_cast<const SoftPickPlaceEnv*>(&env);
+    if (!soft) throw Error(env.task().source, "the soft-object expert needs a pick_place_soft environment");
+    ExpertOptions o = options_;
+    o.seed = seed;
+    expert_ = std::make_unique<SoftScriptedExpert>(*soft, o);
+  }
+  Eigen::VectorXd act(TaskEnv& env) override {
+    if (!expert_) throw Error("expert", "act() before reset()");
+    return expert_->act(static_cast<const SoftPickPlaceEnv&>(env));
+  }
+  int retries() const override { return expert_ ? expert_->retries() : 0; }
+
+ private:
+  ExpertOptions options_;
+  std::unique_ptr<SoftScriptedExpert> expert_;
+};
+
 // The kind's expert, chosen when the first episode starts.
 class ExpertController : public Controller {
  public:
@@ -44,6 +67,7 @@ class ExpertController : public Controller {
     const std::string& kind = env.task().kind;
     if (!inner_ || kind != kind_) {
       if (kind == "pick_place") inner_ = std::make_unique<PickPlaceExpertController>(options_);
+      else if (kind == "pick_place_soft") inner_ = std::make_unique<SoftPickPlaceExpertController>(options_);
       else throw Error(env.task().source, "no scripted expert for task kind '" + kind + "' (kinds: " + kKinds + ")");
       kind_ = kind;
     }
@@ -65,6 +89,7 @@ class ExpertController : public Controller {
 
 std::unique_ptr<TaskEnv> make_env(const TaskConfig& task, std::shared_ptr<const EndEffector> effector, bool render) {
   if (task.kind == "pick_place") return std::make_unique<PickPlaceEnv>(task, std::move(effector), render);
+  if (task.kind == "pick_place_soft") return std::make_unique<SoftPickPlaceEnv>(task, std::move(effector), render);
   throw Error(task.source, "unknown task kind '" + task.kind + "' (kinds: " + kKinds + ")");
 }
 

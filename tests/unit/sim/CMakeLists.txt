@@ -13,3 +13,8 @@ add_dependencies(test_sim_objtac vtla_cli)
 # that succeeds for a fixed seed, and `vtla datagen demos --n 2` read back by the episode reader.
 vtla_add_test(test_sim_bench SOURCES test_sim_bench.cpp LINK vtla::vtla)
 add_dependencies(test_sim_bench vtla_cli vtla_plugin_parallel_gripper)
+
+# pick_place_soft: the task file, the composite soft body (particle count, at rest, squeezed by
+# the expert's grip), a seeded expert episode per object, and soft: errors naming the key.
+vtla_add_test(test_sim_soft SOURCES test_sim_soft.cpp LINK vtla::vtla)
+add_dependencies(test_sim_soft vtla_plugin_parallel_gripper)

@@ -1,0 +1,156 @@
+// pick_place_soft: the task file, the composite soft body (particle count, resting on the table,
+// deforming under the grip), a seeded expert episode that succeeds, and soft: errors that name
+// the key (docs/sim.md, "pick_place_soft").
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "error_of.hpp"
+#include "vtla/bench.hpp"
+#include "vtla/bench_pick_place_soft.hpp"
+#include "vtla/core/registry.hpp"
+
+namespace vtla::bench {
+namespace {
+
+const std::string kTask = std::string(VTLA_SOURCE_DIR) + "/configs/tasks/pick_place_soft.yaml";
+
+PluginRegistry& registry() {
+  static PluginRegistry* r = [] {
+    auto* reg = new PluginRegistry();
+    reg->scan_directory(VTLA_PLUGIN_DIR);
+    return reg;
+  }();
+  return *r;
+}
+
+const TaskConfig& task() {
+  static const TaskConfig t = TaskConfig::load(kTask);
+  return t;
+}
+
+TEST(SimSoft, TaskFile) {
+  const TaskConfig& t = task();
+  EXPECT_EQ(t.name, "pick_place_soft");
+  EXPECT_EQ(t.kind, "pick_place_soft");
+  EXPECT_EQ(t.max_steps, 1500);
+  EXPECT_TRUE(t.object_names(false).empty());  // both held out of demonstrations
+  EXPECT_EQ(t.object_names(true), (std::vector<std::string>{"sponge", "towel"}));
+  const SoftBodySpec s = SoftBodySpec::parse(t.object("sponge"));
+  EXPECT_EQ(s.count, (std::array<int, 3>{7, 5, 4}));
+  EXPECT_NEAR(s.spacing, 0.015, 1e-9);
+  EXPECT_EQ(s.particles(), 7 * 5 * 4 - 5 * 3 * 2);  // the shell only
+  EXPECT_EQ(SoftBodySpec::parse(t.object("towel")).particles(), 8 * 5 * 3 - 6 * 3 * 1);
+}
+
+TEST(SimSoft, CompositeCompilesAndRests) {
+  const TaskConfig& t = task();
+  auto env = make_env(t, make_effector(t, registry()), false);
+  auto* soft = dynamic_cast<SoftPickPlaceEnv*>(env.get());
+  ASSERT_NE(soft, nullptr);
+  soft->reset("sponge", 3, 0);
+  EXPECT_EQ(soft->particle_count(), soft->soft().particles());
+  EXPECT_EQ(soft->observe().prompt, "pick up the sponge and move it to the plate");
+  // At rest on the table, about its configured size (the corner spheres bulge a little).
+  EXPECT_NEAR(soft->object_bottom(), 0.0, 0.003);
+  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d::UnitZ()), 0.045, 0.006);
+  const double yaw = soft->object_long_axis_yaw();
+  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0)), 0.090, 0.008);
+  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0)), 0.060, 0.008);
+  const std::array<double, 2> xy = t.grid_xy(0);
+  EXPECT_NEAR(soft->object_centroid().x(), xy[0], 0.003);
+  EXPECT_NEAR(soft->object_centroid().y(), xy[1], 0.003);
+  EXPECT_LT(soft->object_velocity().norm(), 0.05);
+  // The seed varies mass, friction and stiffness within the ranges.
+  const double m3 = soft->object_mass(), k3 = soft->object_stiffness();
+  EXPECT_GE(m3, 0.04);
+  EXPECT_LE(m3, 0.12);
+  EXPECT_GE(k3, 40.0);
+  EXPECT_LE(k3, 120.0);
+  soft->reset("sponge", 4, 0);
+  EXPECT_NE(soft->object_mass(), m3);
+  EXPECT_NE(soft->object_stiffness(), k3);
+  soft->reset("towel", 4, 2);
+  EXPECT_EQ(soft->particle_count(), 102);
+}
+
+// The expert closes on the sponge until its pads feel the target force: by then the sponge is
+// squeezed, its extent along the fingers' axis shorter than at rest.
+TEST(SimSoft, DeformsUnderTheGrip) {
+  const TaskConfig& t = task();
+  SoftPickPlaceEnv env(t, make_effector(t, registry()), false);
+  env.reset("sponge", 21, 4);
+  SoftScriptedExpert expert(env, {true, 21, 3});
+  double rest = -1;
+  bool lifted = false;
+  while (!env.done()) {
+    const Eigen::VectorXd a = expert.act(env);
+    if (expert.phase() == "close" && rest < 0) rest = env.object_extent(env.tcp_pose().linear().col(1));
+    if (expert.phase() == "lift") {
+      lifted = true;
+      break;
+    }
+    env.step(a);
+  }
+  ASSERT_TRUE(lifted) << "the expert never finished closing; failure: " << env.failure();
+  const std::array<double, 2> f = env.pad_normal_forces();
+  EXPECT_GT(f[0], 2.0);
+  EXPECT_GT(f[1], 2.0);
+  EXPECT_TRUE(env.object_touches_pads());
+  const double squeezed = env.object_extent(env.tcp_pose().linear().col(1));
+  EXPECT_LT(squeezed, rest - 0.003) << "rest " << rest << " m, squeezed " << squeezed << " m";
+  // The fingers are closer together than the sponge was wide: it gave way under them.
+  EXPECT_LT(env.gripper_width(), rest - 0.003);
+}
+
+TEST(SimSoft, ExpertSucceedsForAFixedSeed) {
+  const TaskConfig& t = task();
+  SoftPickPlaceEnv env(t, make_effector(t, registry()), false);
+  for (const char* object : {"sponge", "towel"}) {
+    const EpisodeMetrics m = run_expert_episode(env, object, 11, 4, {true, 11, 3});
+    EXPECT_TRUE(m.success) << object << ": " << m.failure;
+    EXPECT_GT(m.completion_steps, 50) << object;
+    EXPECT_LT(m.completion_steps, 1500) << object;
+    EXPECT_GT(m.max_gripper_width, 0.08) << object;
+    EXPECT_TRUE(env.object_on_plate()) << object;
+    EXPECT_FALSE(env.object_touches_pads()) << object;
+  }
+}
+
+// Bad soft: blocks are errors at the block naming the key.
+TEST(SimSoft, BadSoftParametersNameTheKey) {
+  auto spec = [](const std::string& soft) {
+    ObjectSpec o;
+    o.name = "blob";
+    o.shape = "soft_box";
+    o.size = {0.09, 0.06, 0.045};
+    o.node = parse_yaml("{name: blob, shape: soft_box" + (soft.empty() ? std::string() : ", soft: " + soft) + "}", "blob.yaml");
+    return SoftBodySpec::parse(o);
+  };
+  EXPECT_EQ(spec("{count: [7, 5, 4]}").particles(), 110);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"", "soft:"},
+      {"{count: [7, 5]}", "soft.count"},
+      {"{count: [1, 5, 4]}", "soft.count"},
+      {"{count: [7, 4, 4]}", "soft.count"},  // 60 mm / 3 != 90 mm / 6: does not fit the size
+      {"{count: [7, 5, 4], particle_radius: 0.01}", "soft.particle_radius"},
+      {"{count: [7, 5, 4], stiffness: [50]}", "soft.stiffness"},
+      {"{count: [7, 5, 4], stiffness: [80, 40]}", "soft.stiffness"},
+      {"{count: [7, 5, 4], damping: -1}", "soft.damping"},
+      {"{count: [7, 5, 4], stifness: [40, 80]}", "soft.stifness"},
+  };
+  for (const auto& [soft, key] : bad) {
+    const std::string e = test::error_of([&] { spec(soft); });
+    EXPECT_NE(e.find(key), std::string::npos) << soft << " -> " << e;
+    EXPECT_NE(e.find("blob"), std::string::npos) << soft << " -> " << e;
+  }
+  // A rigid shape in a soft task is an error naming the object and the shape.
+  TaskConfig t = task();
+  t.objects[0].shape = "box";
+  const std::string e = test::error_of([&] { SoftPickPlaceEnv env(t, make_effector(t, registry()), false); });
+  EXPECT_NE(e.find("soft_box"), std::string::npos) << e;
+  EXPECT_NE(e.find("sponge"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace vtla::bench
