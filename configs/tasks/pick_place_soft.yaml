@@ -25,23 +25,23 @@ grid: {x: [0.40, 0.50], y: [-0.20, -0.08], nx: 3, ny: 3, yaw_jitter: 0.3}
 plate: {xy: [0.45, 0.20], radius: 0.085}
 gains: {arm_kp: 2500, wrist_kp: 600, finger_kp: 800}
 objects:
-  # A kitchen sponge: a 90 x 60 x 45 mm block, light and squashy.
+  # A kitchen sponge: an 80 x 60 x 40 mm block, light and squashy (54 particles).
   - name: sponge
     label: sponge
     shape: soft_box
-    size: [0.090, 0.060, 0.045]
+    size: [0.080, 0.060, 0.040]
     mass: [0.04, 0.12]
     friction: [0.5, 1.0]
     rgba: [0.95, 0.8, 0.2, 1]
     unseen: true
-    soft: {count: [7, 5, 4], particle_radius: 0.006, stiffness: [40, 120], damping: 0.3}
-  # A folded hand towel: a flat 105 x 60 x 30 mm pad of fabric layers, heavier and softer.
+    soft: {count: [5, 4, 3], particle_radius: 0.007, stiffness: [40, 120], damping: 0.3}
+  # A folded hand towel: a flat 100 x 60 x 20 mm pad of fabric layers, heavier and softer (48 particles).
   - name: towel
     label: towel
     shape: soft_box
-    size: [0.105, 0.060, 0.030]
+    size: [0.100, 0.060, 0.020]
     mass: [0.08, 0.20]
     friction: [0.4, 0.9]
     rgba: [0.3, 0.55, 0.85, 1]
     unseen: true
-    soft: {count: [8, 5, 3], particle_radius: 0.006, stiffness: [20, 60], damping: 0.3}
+    soft: {count: [6, 4, 2], particle_radius: 0.007, stiffness: [20, 60], damping: 0.3}

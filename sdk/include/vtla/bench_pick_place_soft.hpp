@@ -62,8 +62,12 @@ class VTLA_API SoftPickPlaceEnv : public TaskEnv {
   int particle_count() const;       // particles in the compiled model
   Eigen::Vector3d object_centroid() const;  // mean of the particles' centres
   Eigen::Vector3d object_velocity() const;  // mean of the particles' velocities
-  // The particles' extent along a unit direction (sphere radii included) [m].
+  // The surface's extent along a direction: the particle bodies' span, i.e. the skin's, which is
+  // what a camera sees (at rest: the configured size) [m].
   double object_extent(const Eigen::Vector3d& axis) const;
+  // The same for the particles within `radius` of the line through `point` along `axis` (e.g.
+  // between the pads: how far the fingers squeezed the surface there); 0 when none is that close.
+  double object_extent_near(const Eigen::Vector3d& axis, const Eigen::Vector3d& point, double radius) const;
   double object_bottom() const;     // lowest particle surface point, z [m]
   // The direction of the object's long horizontal side from the particles' principal axis
   // (radians, folded into (-pi/2, pi/2]).

@@ -96,7 +96,7 @@ struct SoftPickPlaceEnv::Impl {
     b.timestep(1.0 / (task.control_hz * task.substeps)).offscreen(std::max(64, task.image_width), std::max(64, task.image_height));
     // The composite's constraints (a fix and up to three smoothing rows per particle, the volume
     // tendon) and the bottom layer's table contacts need more rows than a rigid object.
-    b.size(3000, 600, 4000000);
+    b.size(1500, 400, 1500000);
     b.light("key", {0.6, -0.6, 1.6}, {-0.3, 0.4, -1.0}, 0.6).light("fill", {-0.4, 0.5, 1.2}, {0.4, -0.3, -1.0}, 0.3);
     b.camera("base", {1.05, 0.0, 0.55}, {0.42, 0.02, 0.0}, 50.0);
     b.raw("worldbody", "<geom name=\"floor\" type=\"plane\" pos=\"0 0 -0.75\" size=\"3 3 0.1\" rgba=\"0.45 0.45 0.5 1\"/>");
@@ -189,6 +189,9 @@ void SoftPickPlaceEnv::reset(const std::string& object, uint64_t seed, int cell)
   for (const Eigen::Vector3d& p : rest_particles(*I.soft)) low = std::min(low, p.z() - I.soft->particle_radius);
   I.arm.load(I.build_xml(Eigen::Vector3d(xy[0], xy[1], -low + 1e-4), yaw));
   I.index_object();
+  // The composite adds hundreds of soft constraint rows: a looser solver tolerance keeps a step
+  // affordable (the rigid task keeps MuJoCo's 1e-8).
+  I.arm.scene().model()->opt.tolerance = 1e-6;
   if (static_cast<int>(I.particle_bodies.size()) != I.soft->particles())
     throw Error(task.source, "object '" + object + "': the composite made " + std::to_string(I.particle_bodies.size()) +
                                  " particles, expected " + std::to_string(I.soft->particles()));
@@ -247,14 +250,28 @@ Eigen::Vector3d SoftPickPlaceEnv::object_velocity() const {
 }
 
 double SoftPickPlaceEnv::object_extent(const Eigen::Vector3d& axis) const {
+  // The particle bodies sit on the surface (the skin's vertices; each sphere lies just inside).
   const Eigen::Vector3d a = axis.normalized();
   double lo = 1e9, hi = -1e9;
-  for (int g : impl_->particle_geoms) {
-    const sim::Vec3 p = impl_->arm.scene().geom_pos(g);
+  for (int b : impl_->particle_bodies) {
+    const sim::Vec3 p = impl_->arm.scene().body_pos(b);
     const double s = a.dot(Eigen::Vector3d(p[0], p[1], p[2]));
     lo = std::min(lo, s), hi = std::max(hi, s);
   }
-  return hi - lo + 2 * impl_->soft->particle_radius;
+  return hi - lo;
+}
+
+double SoftPickPlaceEnv::object_extent_near(const Eigen::Vector3d& axis, const Eigen::Vector3d& point, double radius) const {
+  const Eigen::Vector3d a = axis.normalized();
+  double lo = 1e9, hi = -1e9;
+  for (int b : impl_->particle_bodies) {
+    const sim::Vec3 q = impl_->arm.scene().body_pos(b);
+    const Eigen::Vector3d d = Eigen::Vector3d(q[0], q[1], q[2]) - point;
+    const double s = a.dot(d);
+    if ((d - s * a).norm() > radius) continue;
+    lo = std::min(lo, s), hi = std::max(hi, s);
+  }
+  return hi >= lo ? hi - lo : 0.0;
 }
 
 double SoftPickPlaceEnv::object_bottom() const {

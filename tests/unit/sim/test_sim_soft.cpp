@@ -37,10 +37,10 @@ TEST(SimSoft, TaskFile) {
   EXPECT_TRUE(t.object_names(false).empty());  // both held out of demonstrations
   EXPECT_EQ(t.object_names(true), (std::vector<std::string>{"sponge", "towel"}));
   const SoftBodySpec s = SoftBodySpec::parse(t.object("sponge"));
-  EXPECT_EQ(s.count, (std::array<int, 3>{7, 5, 4}));
-  EXPECT_NEAR(s.spacing, 0.015, 1e-9);
-  EXPECT_EQ(s.particles(), 7 * 5 * 4 - 5 * 3 * 2);  // the shell only
-  EXPECT_EQ(SoftBodySpec::parse(t.object("towel")).particles(), 8 * 5 * 3 - 6 * 3 * 1);
+  EXPECT_EQ(s.count, (std::array<int, 3>{5, 4, 3}));
+  EXPECT_NEAR(s.spacing, 0.02, 1e-9);
+  EXPECT_EQ(s.particles(), 5 * 4 * 3 - 3 * 2 * 1);  // the shell only
+  EXPECT_EQ(SoftBodySpec::parse(t.object("towel")).particles(), 6 * 4 * 2);  // every particle is on the shell
 }
 
 TEST(SimSoft, CompositeCompilesAndRests) {
@@ -51,12 +51,12 @@ TEST(SimSoft, CompositeCompilesAndRests) {
   soft->reset("sponge", 3, 0);
   EXPECT_EQ(soft->particle_count(), soft->soft().particles());
   EXPECT_EQ(soft->observe().prompt, "pick up the sponge and move it to the plate");
-  // At rest on the table, about its configured size (the corner spheres bulge a little).
+  // At rest on the table (sagging a little under its weight), about its configured size.
   EXPECT_NEAR(soft->object_bottom(), 0.0, 0.003);
-  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d::UnitZ()), 0.045, 0.006);
+  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d::UnitZ()), 0.040, 0.004);
   const double yaw = soft->object_long_axis_yaw();
-  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0)), 0.090, 0.008);
-  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0)), 0.060, 0.008);
+  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0)), 0.080, 0.004);
+  EXPECT_NEAR(soft->object_extent(Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0)), 0.060, 0.004);
   const std::array<double, 2> xy = t.grid_xy(0);
   EXPECT_NEAR(soft->object_centroid().x(), xy[0], 0.003);
   EXPECT_NEAR(soft->object_centroid().y(), xy[1], 0.003);
@@ -71,21 +71,24 @@ TEST(SimSoft, CompositeCompilesAndRests) {
   EXPECT_NE(soft->object_mass(), m3);
   EXPECT_NE(soft->object_stiffness(), k3);
   soft->reset("towel", 4, 2);
-  EXPECT_EQ(soft->particle_count(), 102);
+  EXPECT_EQ(soft->particle_count(), 48);
 }
 
 // The expert closes on the sponge until its pads feel the target force: by then the sponge is
-// squeezed, its extent along the fingers' axis shorter than at rest.
+// squeezed between the pads, its extent along the fingers' axis there shorter than at rest.
 TEST(SimSoft, DeformsUnderTheGrip) {
   const TaskConfig& t = task();
   SoftPickPlaceEnv env(t, make_effector(t, registry()), false);
   env.reset("sponge", 21, 4);
   SoftScriptedExpert expert(env, {true, 21, 3});
+  // The surface between the pads: particles within 12 mm of the line through the TCP along the
+  // fingers' axis (a pad is 20 mm wide, the particles 20 mm apart).
+  auto between_pads = [&] { return env.object_extent_near(env.tcp_pose().linear().col(1), env.tcp_pose().translation(), 0.012); };
   double rest = -1;
   bool lifted = false;
   while (!env.done()) {
     const Eigen::VectorXd a = expert.act(env);
-    if (expert.phase() == "close" && rest < 0) rest = env.object_extent(env.tcp_pose().linear().col(1));
+    if (expert.phase() == "close" && rest < 0) rest = between_pads();
     if (expert.phase() == "lift") {
       lifted = true;
       break;
@@ -93,14 +96,15 @@ TEST(SimSoft, DeformsUnderTheGrip) {
     env.step(a);
   }
   ASSERT_TRUE(lifted) << "the expert never finished closing; failure: " << env.failure();
+  EXPECT_NEAR(rest, 0.060, 0.004);  // the sponge's narrow side
   const std::array<double, 2> f = env.pad_normal_forces();
   EXPECT_GT(f[0], 2.0);
   EXPECT_GT(f[1], 2.0);
   EXPECT_TRUE(env.object_touches_pads());
-  const double squeezed = env.object_extent(env.tcp_pose().linear().col(1));
-  EXPECT_LT(squeezed, rest - 0.003) << "rest " << rest << " m, squeezed " << squeezed << " m";
+  const double squeezed = between_pads();
+  EXPECT_LT(squeezed, rest - 0.004) << "rest " << rest << " m, squeezed " << squeezed << " m";
   // The fingers are closer together than the sponge was wide: it gave way under them.
-  EXPECT_LT(env.gripper_width(), rest - 0.003);
+  EXPECT_LT(env.gripper_width(), rest - 0.004);
 }
 
 TEST(SimSoft, ExpertSucceedsForAFixedSeed) {
