@@ -33,6 +33,8 @@ void demos(const DemoArgs& a) {
       s = e + 1;
     }
   }
+  if (chosen.empty())  // e.g. pick_place_soft: every object is held out of demonstrations
+    throw Error(task.source, "task " + task.name + " has no training objects (all are unseen); name some with --objects");
   const int n = a.n > 0 ? a.n : 40 * static_cast<int>(chosen.size());  // the paper's 40 per object
   const auto env = bench::make_env(task, bench::make_effector(task, default_registry()), !a.no_render);
   EpisodeWriter writer(a.out, {"mujoco 2.2 " + task.name + " (scripted expert)", 0});

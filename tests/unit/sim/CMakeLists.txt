@@ -15,6 +15,7 @@ vtla_add_test(test_sim_bench SOURCES test_sim_bench.cpp LINK vtla::vtla)
 add_dependencies(test_sim_bench vtla_cli vtla_plugin_parallel_gripper)
 
 # pick_place_soft: the task file, the composite soft body (particle count, at rest, squeezed by
-# the expert's grip), a seeded expert episode per object, and soft: errors naming the key.
+# the expert's grip), a seeded expert episode per object, `vtla datagen demos --objects` read back,
+# and soft: errors naming the key.
 vtla_add_test(test_sim_soft SOURCES test_sim_soft.cpp LINK vtla::vtla)
-add_dependencies(test_sim_soft vtla_plugin_parallel_gripper)
+add_dependencies(test_sim_soft vtla_cli vtla_plugin_parallel_gripper)

@@ -3,7 +3,11 @@
 // the key (docs/sim.md, "pick_place_soft").
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 #include "error_of.hpp"
 #include "vtla/bench.hpp"
@@ -14,6 +18,7 @@ namespace vtla::bench {
 namespace {
 
 const std::string kTask = std::string(VTLA_SOURCE_DIR) + "/configs/tasks/pick_place_soft.yaml";
+const std::string kVtla = std::string(VTLA_BINARY_DIR) + "/bin/vtla";
 
 PluginRegistry& registry() {
   static PluginRegistry* r = [] {
@@ -119,6 +124,28 @@ TEST(SimSoft, ExpertSucceedsForAFixedSeed) {
     EXPECT_TRUE(env.object_on_plate()) << object;
     EXPECT_FALSE(env.object_touches_pads()) << object;
   }
+}
+
+// Both objects are unseen: demonstrations need --objects (an error naming the task otherwise);
+// with it, the episode file reads back.
+TEST(SimSoft, DatagenDemosNeedObjects) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vtla_soft_demos_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "demos.h5").string();
+  const std::string log = (dir / "log.txt").string();
+  const std::string bad = kVtla + " datagen demos --task " + kTask + " --n 1 --quiet --no-render --out " + out + " 2> " + log;
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const std::string cmd = kVtla + " datagen demos --task " + kTask + " --objects towel --n 1 --seed 2 --quiet --no-render --out " + out;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EpisodeReader r(out);
+  ASSERT_EQ(r.demos().size(), 1u);
+  const Episode ep = r.read(r.demos()[0]);
+  EXPECT_EQ(ep.attrs.task, "pick_place_soft");
+  EXPECT_EQ(ep.attrs.object, "towel");
+  EXPECT_TRUE(ep.attrs.success);
+  EXPECT_EQ(ep.tactile.at("gripper").shape, (std::vector<int64_t>{ep.length(), 108, 3}));
+  std::filesystem::remove_all(dir);
 }
 
 // Bad soft: blocks are errors at the block naming the key.
