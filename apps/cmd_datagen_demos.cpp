@@ -41,6 +41,8 @@ void demos(const DemoArgs& a) {
       s = e + 1;
     }
   }
+  if (chosen.empty())  // e.g. pick_place_soft: every object is held out of demonstrations
+    throw Error(task.source, "task " + task.name + " has no training objects (all are unseen); name some with --objects");
   // The paper's counts: 40 per object, 54 per peg (the task file's demos_per_object).
   const int n = a.n > 0 ? a.n : task.demos_per_object * static_cast<int>(chosen.size());
   const auto effector = bench::make_effector(task, default_registry());

@@ -1,10 +1,9 @@
 // The environment and scripted expert for each task kind (docs/sim.md, "Benchmark tasks").
-#include <typeinfo>
-
 #include "vtla/bench.hpp"
 #include "vtla/bench_hand.hpp"
 #include "vtla/bench_peg.hpp"
 #include "vtla/bench_pick_place.hpp"
+#include "vtla/bench_pick_place_soft.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::bench {
@@ -14,85 +13,51 @@ Controller::~Controller() = default;
 
 namespace {
 
-const char* const kKinds = "pick_place, pick_place_hand, peg_insertion";
+const char* const kKinds = "pick_place, pick_place_soft, pick_place_hand, peg_insertion";
 
-// pick_place(_soft): the pick-and-place expert, rebuilt every episode with the episode's seed.
-class PickPlaceExpertController : public Controller {
+// One kind's scripted expert (Expert, on environment Env) as a controller, rebuilt every episode
+// with the episode's seed.
+template <class Env, class Expert>
+class KindExpertController : public Controller {
  public:
-  explicit PickPlaceExpertController(ExpertOptions o) : options_(o) {}
+  KindExpertController(ExpertOptions o, const char* kind) : options_(o), kind_(kind) {}
   void reset(TaskEnv& env, uint64_t seed) override {
-    const auto* pp = dynamic_cast<const PickPlaceEnv*>(&env);
-    if (!pp) throw Error(env.task().source, "the pick-and-place expert needs a pick_place environment");
+    const auto* e = dynamic_cast<const Env*>(&env);
+    if (!e) throw Error(env.task().source, std::string("the ") + kind_ + " expert needs a " + kind_ + " environment");
     ExpertOptions o = options_;
     o.seed = seed;
-    expert_ = std::make_unique<ScriptedExpert>(*pp, o);
+    expert_ = std::make_unique<Expert>(*e, o);
   }
   Eigen::VectorXd act(TaskEnv& env) override {
     if (!expert_) throw Error("expert", "act() before reset()");
-    return expert_->act(static_cast<const PickPlaceEnv&>(env));
+    return expert_->act(static_cast<const Env&>(env));
   }
   int retries() const override { return expert_ ? expert_->retries() : 0; }
 
  private:
   ExpertOptions options_;
-  std::unique_ptr<ScriptedExpert> expert_;
+  const char* kind_;
+  std::unique_ptr<Expert> expert_;
 };
 
-// pick_place_hand: the side-grasp hand expert, rebuilt every episode with the episode's seed.
-class HandExpertController : public Controller {
- public:
-  explicit HandExpertController(ExpertOptions o) : options_(o) {}
-  void reset(TaskEnv& env, uint64_t seed) override {
-    const auto* hand = dynamic_cast<const PickPlaceHandEnv*>(&env);
-    if (!hand) throw Error(env.task().source, "the hand expert needs a pick_place_hand environment");
-    ExpertOptions o = options_;
-    o.seed = seed;
-    expert_ = std::make_unique<HandExpert>(*hand, o);
-  }
-  Eigen::VectorXd act(TaskEnv& env) override {
-    if (!expert_) throw Error("expert", "act() before reset()");
-    return expert_->act(static_cast<const PickPlaceHandEnv&>(env));
-  }
-  int retries() const override { return expert_ ? expert_->retries() : 0; }
+std::unique_ptr<Controller> kind_expert(const std::string& kind, const ExpertOptions& o) {
+  if (kind == "pick_place") return std::make_unique<KindExpertController<PickPlaceEnv, ScriptedExpert>>(o, "pick_place");
+  if (kind == "pick_place_soft")
+    return std::make_unique<KindExpertController<SoftPickPlaceEnv, SoftScriptedExpert>>(o, "pick_place_soft");
+  if (kind == "pick_place_hand") return std::make_unique<KindExpertController<PickPlaceHandEnv, HandExpert>>(o, "pick_place_hand");
+  if (kind == "peg_insertion") return std::make_unique<KindExpertController<PegInsertionEnv, PegExpert>>(o, "peg_insertion");
+  return nullptr;
+}
 
- private:
-  ExpertOptions options_;
-  std::unique_ptr<HandExpert> expert_;
-};
-
-// peg_insertion: the peg expert, rebuilt every episode with the episode's seed.
-class PegExpertController : public Controller {
- public:
-  explicit PegExpertController(ExpertOptions o) : options_(o) {}
-  void reset(TaskEnv& env, uint64_t seed) override {
-    const auto* peg = dynamic_cast<const PegInsertionEnv*>(&env);
-    if (!peg) throw Error(env.task().source, "the peg-insertion expert needs a peg_insertion environment");
-    ExpertOptions o = options_;
-    o.seed = seed;
-    expert_ = std::make_unique<PegExpert>(*peg, o);
-  }
-  Eigen::VectorXd act(TaskEnv& env) override {
-    if (!expert_) throw Error("expert", "act() before reset()");
-    return expert_->act(static_cast<const PegInsertionEnv&>(env));
-  }
-  int retries() const override { return expert_ ? expert_->retries() : 0; }
-
- private:
-  ExpertOptions options_;
-  std::unique_ptr<PegExpert> expert_;
-};
-
-// The kind's expert, chosen when the first episode starts.
+// The kind's expert, chosen when the first episode starts (and again if the kind changes).
 class ExpertController : public Controller {
  public:
   explicit ExpertController(ExpertOptions o) : options_(o) {}
   void reset(TaskEnv& env, uint64_t seed) override {
     const std::string& kind = env.task().kind;
     if (!inner_ || kind != kind_) {
-      if (kind == "pick_place") inner_ = std::make_unique<PickPlaceExpertController>(options_);
-      else if (kind == "pick_place_hand") inner_ = std::make_unique<HandExpertController>(options_);
-      else if (kind == "peg_insertion") inner_ = std::make_unique<PegExpertController>(options_);
-      else throw Error(env.task().source, "no scripted expert for task kind '" + kind + "' (kinds: " + kKinds + ")");
+      inner_ = kind_expert(kind, options_);
+      if (!inner_) throw Error(env.task().source, "no scripted expert for task kind '" + kind + "' (kinds: " + kKinds + ")");
       kind_ = kind;
     }
     inner_->reset(env, seed);
@@ -113,6 +78,7 @@ class ExpertController : public Controller {
 
 std::unique_ptr<TaskEnv> make_env(const TaskConfig& task, std::shared_ptr<const EndEffector> effector, bool render) {
   if (task.kind == "pick_place") return std::make_unique<PickPlaceEnv>(task, std::move(effector), render);
+  if (task.kind == "pick_place_soft") return std::make_unique<SoftPickPlaceEnv>(task, std::move(effector), render);
   if (task.kind == "pick_place_hand") return std::make_unique<PickPlaceHandEnv>(task, std::move(effector), render);
   if (task.kind == "peg_insertion") return std::make_unique<PegInsertionEnv>(task, std::move(effector), render);
   throw Error(task.source, "unknown task kind '" + task.kind + "' (kinds: " + kKinds + ")");

@@ -27,6 +27,12 @@ target_include_directories(test_sim_rollout PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(test_sim_rollout vtla_cli vtla_plugin_parallel_gripper vtla_plugin_dexterous_hand vtla_plugin_vit
   vtla_plugin_text vtla_plugin_dual vtla_plugin_prefix_transformer vtla_plugin_flow_matching)
 
+# pick_place_soft: the task file, the composite soft body (particle count, at rest, squeezed by
+# the expert's grip), a seeded expert episode per object, `vtla datagen demos --objects` read back,
+# and soft: errors naming the key.
+vtla_add_test(test_sim_soft SOURCES test_sim_soft.cpp LINK vtla::vtla)
+add_dependencies(test_sim_soft vtla_cli vtla_plugin_parallel_gripper)
+
 # peg_insertion: clearances from the compiled geometry, the walls under load, task-file errors,
 # a seeded expert insertion, the wrist-camera occlusion rule.
 vtla_add_test(test_sim_peg SOURCES test_sim_peg.cpp LINK vtla::vtla mujoco::mujoco)
