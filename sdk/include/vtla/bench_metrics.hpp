@@ -37,7 +37,14 @@ struct VTLA_API EpisodeMetrics {
   double max_gripper_width = 0.0;  // largest measured opening [m]
   std::string failure;             // why it failed ("" on success): timeout, diverged: ..., ...
   int retries = 0;                 // grasp retries (scripted expert; 0 for other policies)
+  // How far the effector closed from its widest opening so far, at most [m]: the paper's soft-
+  // object "Max Gripper Width" (lower = gentler, less deformation; docs/sim.md, "Metrics").
+  double max_gripper_closure = 0.0;
 };
+
+// max_t ( max_{s<=t} w_s - w_t ) over the measured openings w: the largest closing travel. 0 for
+// an empty or never-closing trace.
+VTLA_API double max_closure(const std::vector<double>& gripper_width);
 
 // Fills the trajectory-derived fields (smoothness, max width); the caller sets the rest.
 VTLA_API void fill_trajectory_metrics(const Trajectory& traj, EpisodeMetrics& m);
@@ -51,7 +58,7 @@ struct VTLA_API MeanCi {
 VTLA_API MeanCi mean_ci(const std::vector<double>& values);
 
 // metrics.csv: the header `episode,object,success,completion_steps,eef_smoothness,
-// gripper_smoothness,max_gripper_width,failure,retries`, one row per episode.
+// gripper_smoothness,max_gripper_width,failure,retries,max_gripper_closure`, one row per episode.
 VTLA_API std::string metrics_csv(const std::vector<EpisodeMetrics>& rows);
 // summary.md: one table row per object (in first-seen order) and an "all" row, each metric as
 // mean ± 95% CI half-width; success rate in percent.

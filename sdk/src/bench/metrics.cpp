@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -39,10 +40,20 @@ double gripper_smoothness(const std::vector<double>& g) {
   return s / static_cast<double>(g.size() - 1);
 }
 
+double max_closure(const std::vector<double>& w) {
+  double widest = -std::numeric_limits<double>::infinity(), closure = 0.0;
+  for (double x : w) {
+    widest = std::max(widest, x);
+    closure = std::max(closure, widest - x);
+  }
+  return closure;
+}
+
 void fill_trajectory_metrics(const Trajectory& traj, EpisodeMetrics& m) {
   m.eef_smoothness = eef_smoothness(traj.eef_pos, traj.dt);
   m.gripper_smoothness = gripper_smoothness(traj.gripper_action);
   m.max_gripper_width = traj.gripper_width.empty() ? 0.0 : *std::max_element(traj.gripper_width.begin(), traj.gripper_width.end());
+  m.max_gripper_closure = max_closure(traj.gripper_width);
 }
 
 MeanCi mean_ci(const std::vector<double>& v) {
@@ -82,11 +93,11 @@ std::string cell(const MeanCi& c, double scale, int prec) {
 
 std::string metrics_csv(const std::vector<EpisodeMetrics>& rows) {
   std::ostringstream o;
-  o << "episode,object,success,completion_steps,eef_smoothness,gripper_smoothness,max_gripper_width,failure,retries\n";
+  o << "episode,object,success,completion_steps,eef_smoothness,gripper_smoothness,max_gripper_width,failure,retries,max_gripper_closure\n";
   for (const auto& r : rows)
     o << r.episode << ',' << csv_field(r.object) << ',' << (r.success ? 1 : 0) << ',' << r.completion_steps << ','
       << num(r.eef_smoothness) << ',' << num(r.gripper_smoothness) << ',' << num(r.max_gripper_width) << ','
-      << csv_field(r.failure) << ',' << r.retries << '\n';
+      << csv_field(r.failure) << ',' << r.retries << ',' << num(r.max_gripper_closure) << '\n';
   return o.str();
 }
 
@@ -103,22 +114,24 @@ std::string summary_markdown(const std::vector<EpisodeMetrics>& rows, const std:
   o << "# " << title << "\n\n"
     << "Mean ± 95% CI half-width (1.96 s/sqrt(n)). SR: success rate; CT: completion steps of successful "
        "episodes (30 Hz); eef: end-effector smoothness [m/s^2]; grip: gripper smoothness [mm/step]; "
-       "width: max gripper width [mm]; retries: grasp retries per episode.\n\n"
-    << "| object | n | SR [%] | CT [steps] | eef smoothness | gripper smoothness | max width | retries |\n"
-    << "|---|---|---|---|---|---|---|---|\n";
+       "width: max gripper width [mm]; closure: max closing travel [mm] (the paper's soft-object max gripper width, "
+       "lower is gentler); retries: grasp retries per episode.\n\n"
+    << "| object | n | SR [%] | CT [steps] | eef smoothness | gripper smoothness | max width | closure | retries |\n"
+    << "|---|---|---|---|---|---|---|---|---|\n";
   auto row = [&](const std::string& name, const std::vector<const EpisodeMetrics*>& rs) {
-    std::vector<double> sr, ct, eef, gs, mw, rt;
+    std::vector<double> sr, ct, eef, gs, mw, mc, rt;
     for (const auto* r : rs) {
       sr.push_back(r->success ? 1.0 : 0.0);
       if (r->success) ct.push_back(r->completion_steps);
       eef.push_back(r->eef_smoothness);
       gs.push_back(r->gripper_smoothness);
       mw.push_back(r->max_gripper_width);
+      mc.push_back(r->max_gripper_closure);
       rt.push_back(r->retries);
     }
     o << "| " << name << " | " << rs.size() << " | " << cell(mean_ci(sr), 100.0, 3) << " | "
       << (ct.empty() ? std::string("-") : cell(mean_ci(ct), 1.0, 4)) << " | " << cell(mean_ci(eef), 1.0, 3) << " | "
-      << cell(mean_ci(gs), 1000.0, 3) << " | " << cell(mean_ci(mw), 1000.0, 3) << " | " << cell(mean_ci(rt), 1.0, 3)
+      << cell(mean_ci(gs), 1000.0, 3) << " | " << cell(mean_ci(mw), 1000.0, 3) << " | " << cell(mean_ci(mc), 1000.0, 3) << " | " << cell(mean_ci(rt), 1.0, 3)
       << " |\n";
   };
   for (const auto& name : order) row(name, by[name]);

@@ -57,6 +57,14 @@ TEST(BenchMetrics, TrajectoryMetricsAndMaxWidth) {
   EXPECT_NEAR(m.eef_smoothness, 1.8, 1e-9);
   EXPECT_NEAR(m.gripper_smoothness, 0.09 / 3.0, 1e-15);
   EXPECT_DOUBLE_EQ(m.max_gripper_width, 0.083);
+  EXPECT_NEAR(m.max_gripper_closure, 0.083 - 0.05, 1e-15);  // closing travel from the widest so far
+}
+
+TEST(BenchMetrics, MaxClosureIsTheLargestClosingTravel) {
+  EXPECT_NEAR(max_closure({0.085, 0.06, 0.055, 0.085, 0.07}), 0.03, 1e-15);  // grasp, release, light re-grasp
+  EXPECT_NEAR(max_closure({0.02, 0.085, 0.07}), 0.015, 1e-15);  // opening first does not count as closing
+  EXPECT_EQ(max_closure({0.01, 0.02, 0.085}), 0.0);              // never closes
+  EXPECT_EQ(max_closure({}), 0.0);
 }
 
 TEST(BenchMetrics, MeanAndConfidenceInterval) {
@@ -81,9 +89,9 @@ TEST(BenchMetrics, CsvAndSummary) {
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
-  EXPECT_EQ(header, "episode,object,success,completion_steps,eef_smoothness,gripper_smoothness,max_gripper_width,failure,retries");
-  EXPECT_EQ(first, "0,can,1,300,0.5,0.002,0.085,,0");
-  EXPECT_NE(csv.find("1,gum_tin,0,1500,0.7,0.003,0.085,timeout after 1500 steps,0"), std::string::npos);
+  EXPECT_EQ(header, "episode,object,success,completion_steps,eef_smoothness,gripper_smoothness,max_gripper_width,failure,retries,max_gripper_closure");
+  EXPECT_EQ(first, "0,can,1,300,0.5,0.002,0.085,,0,0");
+  EXPECT_NE(csv.find("1,gum_tin,0,1500,0.7,0.003,0.085,timeout after 1500 steps,0,0"), std::string::npos);
   const std::string md = summary_markdown(rows, "t");
   EXPECT_NE(md.find("| can | 2 | 100 ± 0 | 320 ± 39.2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| gum_tin | 1 | 0 ± 0 | - |"), std::string::npos) << md;
