@@ -1,6 +1,7 @@
 #include "atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -23,6 +24,7 @@ AtomicFile::AtomicFile(std::string target, const std::string& suffix) : target_(
   buf.push_back('\0');
   const int fd = ::mkstemps(buf.data(), static_cast<int>(suffix.size()));
   if (fd < 0) throw Error(target_, "cannot create a temp file in '" + dir.string() + "': " + std::strerror(errno));
+  (void)::fchmod(fd, 0644);  // mkstemp makes it 0600; the finished file is an ordinary readable one
   ::close(fd);
   temp_ = buf.data();
 }
