@@ -34,12 +34,25 @@ bench::TaskConfig task96(int max_steps) {
   return t;
 }
 
+// The task's effector plugin; a missing plugin (or any setup error) skips the benchmark with the
+// message instead of terminating the program.
+std::shared_ptr<const EndEffector> effector_or_skip(benchmark::State& state, const bench::TaskConfig& task) {
+  try {
+    return bench::make_effector(task, registry());
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return nullptr;
+  }
+}
+
 // One control step (20 physics steps, decode + IK) per iteration; with render, observe() renders
 // base and wrist. Episode resets run outside the timing.
 void BM_EnvStep(benchmark::State& state) {
   const bool render = state.range(0) != 0;
   const bench::TaskConfig task = task96(1500);
-  const auto env = bench::make_env(task, bench::make_effector(task, registry()), render);
+  const auto effector = effector_or_skip(state, task);
+  if (!effector) return;
+  const auto env = bench::make_env(task, effector, render);
   const auto expert = bench::make_expert({true, 0, 3});
   const auto plan = bench::plan_episodes(task, task.object_names(false), 64, 1);
   size_t next = 0;
@@ -71,7 +84,8 @@ BENCHMARK(BM_EnvStep)->ArgName("render")->Arg(0)->Arg(1)->Unit(benchmark::kMilli
 void BM_PoolSpeedup(benchmark::State& state) {
   const bool render = state.range(0) != 0;
   const bench::TaskConfig task = task96(150);
-  const auto effector = bench::make_effector(task, registry());
+  const auto effector = effector_or_skip(state, task);
+  if (!effector) return;
   const auto plan = bench::plan_episodes(task, task.object_names(false), 4, 2);
   bench::PoolSpec spec;
   spec.make_env = [&](int) { return bench::make_env(task, effector, render); };
