@@ -25,5 +25,7 @@ install(TARGETS vtla EXPORT VtlaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBD
 if(VTLA_WITH_SIM)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 else()
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN sim.hpp EXCLUDE PATTERN objtac_synth.hpp EXCLUDE PATTERN bench.hpp EXCLUDE)
+  # The simulator's headers; bench_metrics.hpp is plain C++ and stays.
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN sim.hpp EXCLUDE PATTERN objtac_synth.hpp EXCLUDE
+    REGEX "/bench(_(pick_place|pick_place_soft|hand|peg|policy|pool|media))?\\.hpp$" EXCLUDE)
 endif()
