@@ -3,6 +3,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "vtla/core/error.hpp"
@@ -54,7 +55,52 @@ Eigen::VectorXd ArmRig::solve_home(const Eigen::Isometry3d& tool) const {
   return best_q;
 }
 
-std::string ArmRig::actuator_xml(double finger_force) const {
+void ArmRig::add_tabletop(sim::SceneBuilder& b, bool table_box) const {
+  b.timestep(1.0 / (task_.control_hz * task_.substeps)).offscreen(std::max(64, task_.image_width), std::max(64, task_.image_height));
+  b.light("key", {0.6, -0.6, 1.6}, {-0.3, 0.4, -1.0}, 0.6).light("fill", {-0.4, 0.5, 1.2}, {0.4, -0.3, -1.0}, 0.3);
+  b.camera("base", {1.05, 0.0, 0.55}, {0.42, 0.02, 0.0}, 50.0);
+  b.raw("worldbody", "<geom name=\"floor\" type=\"plane\" pos=\"0 0 -0.75\" size=\"3 3 0.1\" rgba=\"0.45 0.45 0.5 1\"/>");
+  if (!table_box) return;
+  sim::BodySpec table;
+  table.name = "table";
+  table.pos = {0.35, 0.0, -0.375};
+  sim::GeomSpec top;
+  top.name = "table_top";
+  top.size = {0.6, 0.6, 0.375};
+  top.rgba = {0.55, 0.42, 0.3, 1.0};
+  top.contact.friction = {0.6, 0.005, 0.0001};
+  table.geoms.push_back(top);
+  b.body(table);
+}
+
+void ArmRig::add_plate(sim::SceneBuilder& b) const {
+  sim::BodySpec plate;
+  plate.name = "plate";
+  plate.pos = {task_.plate_xy[0], task_.plate_xy[1], 0.0};
+  sim::GeomSpec disc;
+  disc.name = "plate_geom";
+  disc.type = "cylinder";
+  disc.size = {task_.plate_radius, kPlateHalfHeight, 0};
+  disc.pos = {0, 0, kPlateHalfHeight};
+  disc.rgba = {0.95, 0.95, 0.92, 1.0};
+  disc.contact.friction = {0.8, 0.005, 0.0001};
+  plate.geoms.push_back(disc);
+  b.body(plate);
+}
+
+std::string ArmRig::finish_scene(sim::SceneBuilder& b, const std::string& contact_xml, const std::string& wrist_body,
+                                 const std::string& camera_attrs) const {
+  b.robot(task_.urdf, "robot_mount", {0, 0, 0});
+  b.raw("actuator", actuator_xml());
+  if (!contact_xml.empty()) b.raw("contact", contact_xml);
+  std::string xml = b.xml();
+  const size_t at = xml.find("<body name=\"" + wrist_body + "\"");
+  if (at == std::string::npos) throw Error(task_.urdf, "has no " + wrist_body + " body for the wrist camera");
+  xml.insert(xml.find('>', at) + 1, "<camera name=\"wrist\" " + camera_attrs + "/>");
+  return xml;
+}
+
+std::string ArmRig::actuator_xml() const {
   std::string act;
   for (const std::string& j : eef_->arm_chain().joint_names())
     act += "<position name=\"act_" + j + "\" joint=\"" + j + "\" kp=\"" + std::to_string(is_wrist(j) ? task_.wrist_kp : task_.arm_kp) +

@@ -17,6 +17,14 @@
 
 namespace vtla::bench::detail {
 
+constexpr double kPlateHalfHeight = 0.006;  // the plate is 12 mm high
+// The base is welded to the world, so MuJoCo's parent filter does not cover the arm's first joint.
+constexpr const char* kBaseShoulderExclude = "<exclude body1=\"base_link\" body2=\"shoulder_link\"/>";
+// The parallel gripper's wrist camera on gripper_base_link, beside the fingers, looking along the
+// tool axis (camera x = -y_tool, y = -x_tool, so its -z is +z_tool).
+constexpr const char* kGripperWristBody = "gripper_base_link";
+constexpr const char* kGripperWristCamera = "pos=\"0.07 0 0.03\" xyaxes=\"0 -1 0 -1 0 0\" fovy=\"75\"";
+
 class ArmRig {
  public:
   ArmRig(const TaskConfig& task, std::shared_ptr<const EndEffector> effector, bool render);
@@ -24,8 +32,17 @@ class ArmRig {
   // Joint angles for a tool pose: IK from a grid of seeds, keeping the solution whose elbow
   // (forearm_link) is highest. Error naming the task when none converges.
   Eigen::VectorXd solve_home(const Eigen::Isometry3d& tool) const;
+  // The table-top world every task shares: the control-rate time step, the offscreen buffer, two
+  // lights, the base camera, the floor and (unless the task builds its own) the table box, top at z = 0.
+  void add_tabletop(sim::SceneBuilder& b, bool table_box = true) const;
+  // The plate objects go to: task.plate_xy, task.plate_radius, 2 kPlateHalfHeight high.
+  void add_plate(sim::SceneBuilder& b) const;
+  // The robot under `robot_mount` with its actuators and `contact_xml` (exclusions), compiled to
+  // MJCF text with the wrist camera (`camera_attrs`: pos, xyaxes, fovy) on body `wrist_body`.
+  std::string finish_scene(sim::SceneBuilder& b, const std::string& contact_xml, const std::string& wrist_body,
+                           const std::string& camera_attrs) const;
   // The <actuator> entries (act_<joint>) for the arm's and the effector's joints.
-  std::string actuator_xml(double finger_force = 30.0) const;
+  std::string actuator_xml() const;
   // The effector's joint angles at its widest opening (an action whose gripper column is the max).
   Eigen::VectorXd open_effector_q(const Eigen::VectorXd& arm_q) const;
 

@@ -21,7 +21,6 @@ namespace {
 using detail::palm_facing;
 using detail::uniform;
 
-constexpr double kPlateHalfHeight = 0.006;
 // The hand's open pose: fingers straight, thumb swung in front of the palm below the fingers'
 // reach (thumb_joint_0 near its upper limit), so a bottle slides between palm and fingers.
 constexpr double kThumbSwing = 1.35;
@@ -56,32 +55,8 @@ struct PickPlaceHandEnv::Impl {
   std::string build_xml(const ObjectSpec& o, const Eigen::Vector3d& pos, double yaw) const {
     const TaskConfig& task = this->task();
     sim::SceneBuilder b(task.name);
-    b.timestep(1.0 / (task.control_hz * task.substeps)).offscreen(std::max(64, task.image_width), std::max(64, task.image_height));
-    b.light("key", {0.6, -0.6, 1.6}, {-0.3, 0.4, -1.0}, 0.6).light("fill", {-0.4, 0.5, 1.2}, {0.4, -0.3, -1.0}, 0.3);
-    b.camera("base", {1.05, 0.0, 0.55}, {0.42, 0.02, 0.0}, 50.0);
-    b.raw("worldbody", "<geom name=\"floor\" type=\"plane\" pos=\"0 0 -0.75\" size=\"3 3 0.1\" rgba=\"0.45 0.45 0.5 1\"/>");
-    sim::BodySpec table;
-    table.name = "table";
-    table.pos = {0.35, 0.0, -0.375};
-    sim::GeomSpec top;
-    top.name = "table_top";
-    top.size = {0.6, 0.6, 0.375};
-    top.rgba = {0.55, 0.42, 0.3, 1.0};
-    top.contact.friction = {0.6, 0.005, 0.0001};
-    table.geoms.push_back(top);
-    b.body(table);
-    sim::BodySpec plate;
-    plate.name = "plate";
-    plate.pos = {task.plate_xy[0], task.plate_xy[1], 0.0};
-    sim::GeomSpec disc;
-    disc.name = "plate_geom";
-    disc.type = "cylinder";
-    disc.size = {task.plate_radius, kPlateHalfHeight, 0};
-    disc.pos = {0, 0, kPlateHalfHeight};
-    disc.rgba = {0.95, 0.95, 0.92, 1.0};
-    disc.contact.friction = {0.8, 0.005, 0.0001};
-    plate.geoms.push_back(disc);
-    b.body(plate);
+    arm.add_tabletop(b);
+    arm.add_plate(b);
     sim::BodySpec obj;
     obj.name = "object";
     obj.motion = sim::BodyMotion::Free;
@@ -97,17 +72,9 @@ struct PickPlaceHandEnv::Impl {
     g.contact.condim = 4;
     obj.geoms.push_back(g);
     b.body(obj);
-    b.robot(task.urdf, "robot_mount", {0, 0, 0});
-    b.raw("actuator", arm.actuator_xml(arm.finger_force));
-    std::string xml = b.xml();
     // The wrist camera sits on the palm's heel, in front of the palm, looking along the palm
     // normal (hand +x) with the index side (hand +y) up.
-    const std::string tag = "<body name=\"hand_base_link\"";
-    const size_t at = xml.find(tag);
-    if (at == std::string::npos) throw Error(task.urdf, "has no hand_base_link body for the wrist camera");
-    const size_t close = xml.find('>', at);
-    xml.insert(close + 1, "<camera name=\"wrist\" pos=\"0.035 0 -0.01\" xyaxes=\"0 0 1 0 1 0\" fovy=\"75\"/>");
-    return xml;
+    return arm.finish_scene(b, "", "hand_base_link", "pos=\"0.035 0 -0.01\" xyaxes=\"0 0 1 0 1 0\" fovy=\"75\"");
   }
 
   double pad_force(int pad) const { return arm.rig().pads()[static_cast<size_t>(pad)].total(arm.scene()).fz; }
@@ -213,7 +180,7 @@ const ObjectSpec& PickPlaceHandEnv::object() const { return *impl_->object; }
 double PickPlaceHandEnv::object_mass() const { return impl_->mass; }
 double PickPlaceHandEnv::object_friction() const { return impl_->friction; }
 std::array<double, 2> PickPlaceHandEnv::plate_xy() const { return impl_->task().plate_xy; }
-double PickPlaceHandEnv::plate_top() const { return 2 * kPlateHalfHeight; }
+double PickPlaceHandEnv::plate_top() const { return 2 * detail::kPlateHalfHeight; }
 const TaskConfig& PickPlaceHandEnv::task() const { return impl_->task(); }
 const EndEffector& PickPlaceHandEnv::effector() const { return impl_->arm.effector(); }
 

@@ -164,10 +164,7 @@ struct PegInsertionEnv::Impl {
   std::string build_xml(const Eigen::Vector3d& pos, double yaw) const {
     const TaskConfig& task = this->task();
     sim::SceneBuilder b(task.name);
-    b.timestep(1.0 / (task.control_hz * task.substeps)).offscreen(std::max(64, task.image_width), std::max(64, task.image_height));
-    b.light("key", {0.6, -0.6, 1.6}, {-0.3, 0.4, -1.0}, 0.6).light("fill", {-0.4, 0.5, 1.2}, {0.4, -0.3, -1.0}, 0.3);
-    b.camera("base", {1.05, 0.0, 0.55}, {0.42, 0.02, 0.0}, 50.0);
-    b.raw("worldbody", "<geom name=\"floor\" type=\"plane\" pos=\"0 0 -0.75\" size=\"3 3 0.1\" rgba=\"0.45 0.45 0.5 1\"/>");
+    arm.add_tabletop(b, /*table_box=*/false);
     sim::BodySpec table;
     table.name = "table";
     table.pos = {0.35, 0.0, -0.375};
@@ -261,16 +258,7 @@ struct PegInsertionEnv::Impl {
   // The robot, its actuators and the wrist camera.
   std::string finish(sim::SceneBuilder& b) const {
     const TaskConfig& task = this->task();
-    b.robot(task.urdf, "robot_mount", {0, 0, 0});
-    b.raw("actuator", arm.actuator_xml());
-    b.raw("contact", "<exclude body1=\"base_link\" body2=\"shoulder_link\"/>");
-    std::string xml = b.xml();
-    // The wrist camera as in pick_place_gripper: on the gripper base, looking along the tool axis.
-    const std::string tag = "<body name=\"gripper_base_link\"";
-    const size_t at = xml.find(tag);
-    if (at == std::string::npos) throw Error(task.urdf, "has no gripper_base_link body for the wrist camera");
-    xml.insert(xml.find('>', at) + 1, "<camera name=\"wrist\" pos=\"0.07 0 0.03\" xyaxes=\"0 -1 0 -1 0 0\" fovy=\"75\"/>");
-    return xml;
+    return arm.finish_scene(b, detail::kBaseShoulderExclude, detail::kGripperWristBody, detail::kGripperWristCamera);
   }
 
   // Contact margin and gap on the walls (MuJoCo takes the larger of two geoms' values, so this

@@ -20,7 +20,6 @@ namespace {
 using detail::tool_down;
 using detail::uniform;
 
-constexpr double kPlateHalfHeight = 0.006;
 
 }  // namespace
 
@@ -37,32 +36,8 @@ struct PickPlaceEnv::Impl {
   std::string build_xml(const ObjectSpec& o, const Eigen::Vector3d& pos, double yaw) const {
     const TaskConfig& task = this->task();
     sim::SceneBuilder b(task.name);
-    b.timestep(1.0 / (task.control_hz * task.substeps)).offscreen(std::max(64, task.image_width), std::max(64, task.image_height));
-    b.light("key", {0.6, -0.6, 1.6}, {-0.3, 0.4, -1.0}, 0.6).light("fill", {-0.4, 0.5, 1.2}, {0.4, -0.3, -1.0}, 0.3);
-    b.camera("base", {1.05, 0.0, 0.55}, {0.42, 0.02, 0.0}, 50.0);
-    b.raw("worldbody", "<geom name=\"floor\" type=\"plane\" pos=\"0 0 -0.75\" size=\"3 3 0.1\" rgba=\"0.45 0.45 0.5 1\"/>");
-    sim::BodySpec table;
-    table.name = "table";
-    table.pos = {0.35, 0.0, -0.375};
-    sim::GeomSpec top;
-    top.name = "table_top";
-    top.size = {0.6, 0.6, 0.375};
-    top.rgba = {0.55, 0.42, 0.3, 1.0};
-    top.contact.friction = {0.6, 0.005, 0.0001};
-    table.geoms.push_back(top);
-    b.body(table);
-    sim::BodySpec plate;
-    plate.name = "plate";
-    plate.pos = {task.plate_xy[0], task.plate_xy[1], 0.0};
-    sim::GeomSpec disc;
-    disc.name = "plate_geom";
-    disc.type = "cylinder";
-    disc.size = {task.plate_radius, kPlateHalfHeight, 0};
-    disc.pos = {0, 0, kPlateHalfHeight};
-    disc.rgba = {0.95, 0.95, 0.92, 1.0};
-    disc.contact.friction = {0.8, 0.005, 0.0001};
-    plate.geoms.push_back(disc);
-    b.body(plate);
+    arm.add_tabletop(b);
+    arm.add_plate(b);
     sim::BodySpec obj;
     obj.name = "object";
     obj.motion = sim::BodyMotion::Free;
@@ -78,19 +53,7 @@ struct PickPlaceEnv::Impl {
     g.contact.condim = 4;  // torsional friction: a pinched object does not spin about the grip axis
     obj.geoms.push_back(g);
     b.body(obj);
-    b.robot(task.urdf, "robot_mount", {0, 0, 0});
-    b.raw("actuator", arm.actuator_xml());
-    // The base is welded to the world, so MuJoCo's parent filter does not cover its first joint.
-    b.raw("contact", "<exclude body1=\"base_link\" body2=\"shoulder_link\"/>");
-    std::string xml = b.xml();
-    // The wrist camera rides on the gripper base, beside the fingers, looking along the tool axis.
-    const std::string tag = "<body name=\"gripper_base_link\"";
-    const size_t at = xml.find(tag);
-    if (at == std::string::npos) throw Error(task.urdf, "has no gripper_base_link body for the wrist camera");
-    const size_t close = xml.find('>', at);
-    xml.insert(close + 1, "<camera name=\"wrist\" pos=\"0.07 0 0.03\" xyaxes=\"0 -1 0 -1 0 0\" fovy=\"75\"/>");
-    // xyaxes above: camera x = -y_tool, y = -x_tool, so it looks along +z_tool (its -z = +z_tool).
-    return xml;
+    return arm.finish_scene(b, detail::kBaseShoulderExclude, detail::kGripperWristBody, detail::kGripperWristCamera);
   }
 
   double grasp_width() const { return std::min(object->size[0], object->size[1]); }
@@ -155,7 +118,7 @@ const ObjectSpec& PickPlaceEnv::object() const { return *impl_->object; }
 double PickPlaceEnv::object_mass() const { return impl_->mass; }
 double PickPlaceEnv::object_friction() const { return impl_->friction; }
 std::array<double, 2> PickPlaceEnv::plate_xy() const { return impl_->task().plate_xy; }
-double PickPlaceEnv::plate_top() const { return 2 * kPlateHalfHeight; }
+double PickPlaceEnv::plate_top() const { return 2 * detail::kPlateHalfHeight; }
 const TaskConfig& PickPlaceEnv::task() const { return impl_->task(); }
 const EndEffector& PickPlaceEnv::effector() const { return impl_->arm.effector(); }
 

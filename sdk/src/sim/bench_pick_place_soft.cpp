@@ -24,7 +24,6 @@ namespace {
 using detail::tool_down;
 using detail::uniform;
 
-constexpr double kPlateHalfHeight = 0.006;
 const char* const kPrefix = "soft_";  // the composite's name prefix: bodies soft_B<i>_<j>_<k>
 
 std::string num(double v) {
@@ -93,46 +92,13 @@ struct SoftPickPlaceEnv::Impl {
   std::string build_xml(const Eigen::Vector3d& pos, double yaw) const {
     const TaskConfig& task = this->task();
     sim::SceneBuilder b(task.name);
-    b.timestep(1.0 / (task.control_hz * task.substeps)).offscreen(std::max(64, task.image_width), std::max(64, task.image_height));
     // The composite's constraints (a fix and up to three smoothing rows per particle, the volume
     // tendon) and the bottom layer's table contacts need more rows than a rigid object.
     b.size(1500, 400, 1500000);
-    b.light("key", {0.6, -0.6, 1.6}, {-0.3, 0.4, -1.0}, 0.6).light("fill", {-0.4, 0.5, 1.2}, {0.4, -0.3, -1.0}, 0.3);
-    b.camera("base", {1.05, 0.0, 0.55}, {0.42, 0.02, 0.0}, 50.0);
-    b.raw("worldbody", "<geom name=\"floor\" type=\"plane\" pos=\"0 0 -0.75\" size=\"3 3 0.1\" rgba=\"0.45 0.45 0.5 1\"/>");
-    sim::BodySpec table;
-    table.name = "table";
-    table.pos = {0.35, 0.0, -0.375};
-    sim::GeomSpec top;
-    top.name = "table_top";
-    top.size = {0.6, 0.6, 0.375};
-    top.rgba = {0.55, 0.42, 0.3, 1.0};
-    top.contact.friction = {0.6, 0.005, 0.0001};
-    table.geoms.push_back(top);
-    b.body(table);
-    sim::BodySpec plate;
-    plate.name = "plate";
-    plate.pos = {task.plate_xy[0], task.plate_xy[1], 0.0};
-    sim::GeomSpec disc;
-    disc.name = "plate_geom";
-    disc.type = "cylinder";
-    disc.size = {task.plate_radius, kPlateHalfHeight, 0};
-    disc.pos = {0, 0, kPlateHalfHeight};
-    disc.rgba = {0.95, 0.95, 0.92, 1.0};
-    disc.contact.friction = {0.8, 0.005, 0.0001};
-    plate.geoms.push_back(disc);
-    b.body(plate);
+    arm.add_tabletop(b);
+    arm.add_plate(b);
     b.raw("worldbody", object_xml(pos, yaw));
-    b.robot(task.urdf, "robot_mount", {0, 0, 0});
-    b.raw("actuator", arm.actuator_xml());
-    b.raw("contact", "<exclude body1=\"base_link\" body2=\"shoulder_link\"/>");
-    std::string xml = b.xml();
-    const std::string tag = "<body name=\"gripper_base_link\"";
-    const size_t at = xml.find(tag);
-    if (at == std::string::npos) throw Error(task.urdf, "has no gripper_base_link body for the wrist camera");
-    const size_t close = xml.find('>', at);
-    xml.insert(close + 1, "<camera name=\"wrist\" pos=\"0.07 0 0.03\" xyaxes=\"0 -1 0 -1 0 0\" fovy=\"75\"/>");
-    return xml;
+    return arm.finish_scene(b, detail::kBaseShoulderExclude, detail::kGripperWristBody, detail::kGripperWristCamera);
   }
 
   void index_object() {
@@ -229,7 +195,7 @@ double SoftPickPlaceEnv::object_friction() const { return impl_->friction; }
 double SoftPickPlaceEnv::object_stiffness() const { return impl_->stiffness; }
 int SoftPickPlaceEnv::particle_count() const { return static_cast<int>(impl_->particle_bodies.size()); }
 std::array<double, 2> SoftPickPlaceEnv::plate_xy() const { return impl_->task().plate_xy; }
-double SoftPickPlaceEnv::plate_top() const { return 2 * kPlateHalfHeight; }
+double SoftPickPlaceEnv::plate_top() const { return 2 * detail::kPlateHalfHeight; }
 
 Eigen::Vector3d SoftPickPlaceEnv::object_centroid() const {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
