@@ -55,6 +55,25 @@ Eigen::VectorXd ArmRig::solve_home(const Eigen::Isometry3d& tool) const {
   return best_q;
 }
 
+void add_rigid_object(sim::SceneBuilder& b, const ObjectSpec& o, const Eigen::Vector3d& pos, double yaw, double mass,
+                      double friction) {
+  sim::BodySpec obj;
+  obj.name = "object";
+  obj.motion = sim::BodyMotion::Free;
+  obj.pos = {pos.x(), pos.y(), pos.z()};
+  obj.quat = sim::axis_angle({0, 0, 1}, yaw);
+  sim::GeomSpec g;
+  g.name = "object_geom";
+  g.type = o.shape;
+  g.size = o.shape == "box" ? sim::Vec3{o.size[0] / 2, o.size[1] / 2, o.size[2] / 2} : sim::Vec3{o.size[0] / 2, o.size[2] / 2, 0};
+  g.mass = mass;
+  g.rgba = o.rgba;
+  g.contact.friction = {friction, 0.01, 0.0001};
+  g.contact.condim = 4;
+  obj.geoms.push_back(g);
+  b.body(obj);
+}
+
 void ArmRig::add_tabletop(sim::SceneBuilder& b, bool table_box) const {
   b.timestep(1.0 / (task_.control_hz * task_.substeps)).offscreen(std::max(64, task_.image_width), std::max(64, task_.image_height));
   b.light("key", {0.6, -0.6, 1.6}, {-0.3, 0.4, -1.0}, 0.6).light("fill", {-0.4, 0.5, 1.2}, {0.4, -0.3, -1.0}, 0.3);

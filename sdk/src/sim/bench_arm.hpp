@@ -25,6 +25,12 @@ constexpr const char* kBaseShoulderExclude = "<exclude body1=\"base_link\" body2
 constexpr const char* kGripperWristBody = "gripper_base_link";
 constexpr const char* kGripperWristCamera = "pos=\"0.07 0 0.03\" xyaxes=\"0 -1 0 -1 0 0\" fovy=\"75\"";
 
+// A rigid pick-and-place object: free body "object" with one box/cylinder geom "object_geom" of
+// the episode's mass and sliding friction (torsional friction 0.01, condim 4: a pinched object
+// does not spin about the grip axis), standing at pos with the given yaw.
+void add_rigid_object(sim::SceneBuilder& b, const ObjectSpec& o, const Eigen::Vector3d& pos, double yaw, double mass,
+                      double friction);
+
 class ArmRig {
  public:
   ArmRig(const TaskConfig& task, std::shared_ptr<const EndEffector> effector, bool render);

@@ -38,21 +38,7 @@ struct PickPlaceEnv::Impl {
     sim::SceneBuilder b(task.name);
     arm.add_tabletop(b);
     arm.add_plate(b);
-    sim::BodySpec obj;
-    obj.name = "object";
-    obj.motion = sim::BodyMotion::Free;
-    obj.pos = {pos.x(), pos.y(), pos.z()};
-    obj.quat = sim::axis_angle({0, 0, 1}, yaw);
-    sim::GeomSpec g;
-    g.name = "object_geom";
-    g.type = o.shape;
-    g.size = o.shape == "box" ? sim::Vec3{o.size[0] / 2, o.size[1] / 2, o.size[2] / 2} : sim::Vec3{o.size[0] / 2, o.size[2] / 2, 0};
-    g.mass = mass;
-    g.rgba = o.rgba;
-    g.contact.friction = {friction, 0.01, 0.0001};
-    g.contact.condim = 4;  // torsional friction: a pinched object does not spin about the grip axis
-    obj.geoms.push_back(g);
-    b.body(obj);
+    detail::add_rigid_object(b, o, pos, yaw, mass, friction);
     return arm.finish_scene(b, detail::kBaseShoulderExclude, detail::kGripperWristBody, detail::kGripperWristCamera);
   }
 
