@@ -77,9 +77,10 @@ include(CMakePackageConfigHelpers)
 if(TARGET vtla_core)
   install(EXPORT VtlaTargets NAMESPACE vtla:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtla)
 endif()
+set(VTLA_CONFIG_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/vtla/configs)
 configure_package_config_file(cmake/VtlaConfig.cmake.in ${CMAKE_BINARY_DIR}/VtlaConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtla)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtla PATH_VARS VTLA_CONFIG_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/VtlaConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/VtlaConfig.cmake ${CMAKE_BINARY_DIR}/VtlaConfigVersion.cmake
   cmake/VtlaPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtla)
-install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vtla/configs)
+install(DIRECTORY configs/ DESTINATION ${VTLA_CONFIG_INSTALL_DIR})

@@ -10,7 +10,7 @@
 #include "vtla/core/end_effector.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/tensor_io.hpp"
-#include "vtla/policy.hpp"
+#include "vtla/policy/policy.hpp"
 
 namespace fs = std::filesystem;
 

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "vtla/composition.hpp"
+#include "vtla/policy/composition.hpp"
 #include "vtla/core/config.hpp"
 
 namespace vtla::cli {

@@ -8,7 +8,7 @@
 #include "commands.hpp"
 #include "progress_bar.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/objtac_synth.hpp"
+#include "vtla/synth/objtac.hpp"
 
 namespace vtla::cli {
 

@@ -8,8 +8,8 @@
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
-#include "vtla/bench.hpp"
-#include "vtla/bench_pool.hpp"
+#include "vtla/tasks/task.hpp"
+#include "vtla/tasks/pool.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::cli {
@@ -24,11 +24,11 @@ struct DemoArgs {
 };
 
 void demos(const DemoArgs& a) {
-  // llvmpipe's raster threads cost more than they give on 64-96 px frames (bench_sim: 250 -> 305
+  // llvmpipe's raster threads cost more than they give on 64-96 px frames (bench_tasks: 250 -> 305
   // steps/s per core with both cameras, and they defeat the worker pool): one per context unless
   // the caller chose. Read when EGL first initialises Mesa, so set before any environment exists.
   setenv("LP_NUM_THREADS", "1", /*overwrite=*/0);
-  const bench::TaskConfig task = bench::TaskConfig::load(bench::find_task(a.task));
+  const tasks::TaskConfig task = tasks::TaskConfig::load(tasks::find_task(a.task));
   const std::vector<std::string> objects =
       a.objects.empty() ? task.object_names(false) : std::vector<std::string>();
   std::vector<std::string> chosen = objects;
@@ -45,19 +45,19 @@ void demos(const DemoArgs& a) {
     throw Error(task.source, "task " + task.name + " has no training objects (all are unseen); name some with --objects");
   // The paper's counts: 40 per object, 54 per peg (the task file's demos_per_object).
   const int n = a.n > 0 ? a.n : task.demos_per_object * static_cast<int>(chosen.size());
-  const auto effector = bench::make_effector(task, default_registry());
+  const auto effector = tasks::make_effector(task, default_registry());
   EpisodeWriter writer(a.out, {"mujoco 2.2 " + task.name + " (scripted expert)", 0});
   // Failed demonstrations are not kept: plan up to 3n episodes and stop at n successes.
-  const std::vector<bench::EpisodePlan> plan = bench::plan_episodes(task, chosen, 3 * n, a.seed);
-  bench::PoolSpec spec;
+  const std::vector<tasks::EpisodePlan> plan = tasks::plan_episodes(task, chosen, 3 * n, a.seed);
+  tasks::PoolSpec spec;
   spec.workers = a.workers > 0 ? a.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   spec.record = true;
-  spec.make_env = [&](int) { return bench::make_env(task, effector, !a.no_render); };
-  spec.make_controller = [](int) { return bench::make_expert({true, 0, 3}); };
+  spec.make_env = [&](int) { return tasks::make_env(task, effector, !a.no_render); };
+  spec.make_controller = [](int) { return tasks::make_expert({true, 0, 3}); };
   ProgressBar bar("demos");
   int kept = 0, tried = 0;
   int64_t steps = 0;
-  bench::run_pool(plan, spec, [&](bench::EpisodeResult& r) {
+  tasks::run_pool(plan, spec, [&](tasks::EpisodeResult& r) {
     ++tried;
     if (r.metrics.success) {
       writer.append(*r.episode);

@@ -6,7 +6,7 @@
 #include <torch/torch.h>
 
 #include "commands.hpp"
-#include "vtla/composition.hpp"
+#include "vtla/policy/composition.hpp"
 #include "vtla/core/encoder.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/registry.hpp"

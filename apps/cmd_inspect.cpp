@@ -3,9 +3,9 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "vtla/composition.hpp"
+#include "vtla/policy/composition.hpp"
 #include "vtla/core/config.hpp"
-#include "vtla/policy.hpp"
+#include "vtla/policy/policy.hpp"
 
 namespace vtla::cli {
 

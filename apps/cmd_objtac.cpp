@@ -1,11 +1,11 @@
-// vtla objtac probe DIR: the linear-probe sanity check on an ObjTac folder (vtla/objtac_probe.hpp).
+// vtla objtac probe DIR: the linear-probe sanity check on an ObjTac folder (vtla/objtac/probe.hpp).
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/objtac_probe.hpp"
+#include "vtla/objtac/probe.hpp"
 
 namespace vtla::cli {
 

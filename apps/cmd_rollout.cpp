@@ -1,5 +1,5 @@
 // vtla rollout: runs a policy on a benchmark task for N seeded episodes over a worker pool and
-// writes metrics.csv and summary.md (docs/sim.md, "Metrics"), both atomically; optionally an MP4
+// writes metrics.csv and summary.md (docs/tasks.md, "Metrics"), both atomically; optionally an MP4
 // per episode (both cameras, tactile inset), a trajectory plot and a tactile strip. A failed,
 // diverged or erroring episode is a recorded failure with its reason, never an abort. Policies:
 // `expert` (the scripted expert) or a variant config / checkpoint directory (a learned policy
@@ -13,14 +13,14 @@
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
-#include "vtla/bench.hpp"
-#include "vtla/bench_media.hpp"
-#include "vtla/bench_policy.hpp"
-#include "vtla/bench_pool.hpp"
-#include "vtla/composition.hpp"
+#include "vtla/tasks/task.hpp"
+#include "vtla/tasks/media.hpp"
+#include "vtla/tasks/policy_controller.hpp"
+#include "vtla/tasks/pool.hpp"
+#include "vtla/policy/composition.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/policy.hpp"
-#include "vtla/sim.hpp"
+#include "vtla/policy/policy.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace fs = std::filesystem;
 
@@ -89,20 +89,20 @@ int policy_image_size(const Policy& p) {
   return 0;
 }
 
-std::string media_name(const bench::EpisodePlan& p, const std::string& ext) {
+std::string media_name(const tasks::EpisodePlan& p, const std::string& ext) {
   char b[32];
   std::snprintf(b, sizeof b, "episode_%04d_", p.index);
   return b + p.object + ext;
 }
 
 void rollout(const RolloutArgs& a) {
-  // llvmpipe's raster threads cost more than they give on 64-96 px frames (bench_sim: 250 -> 305
+  // llvmpipe's raster threads cost more than they give on 64-96 px frames (bench_tasks: 250 -> 305
   // steps/s per core with both cameras, and they defeat the worker pool): one per context unless
   // the caller chose. Read when EGL first initialises Mesa, so set before any environment exists.
   setenv("LP_NUM_THREADS", "1", /*overwrite=*/0);
   const bool expert = a.policy == "expert";
   if (!expert && a.touch != "on") throw Error("vtla rollout --expert-touch", "applies to --policy expert only");
-  bench::TaskConfig task = bench::TaskConfig::load(bench::find_task(a.task));
+  tasks::TaskConfig task = tasks::TaskConfig::load(tasks::find_task(a.task));
   if (a.max_steps > 0) task.max_steps = a.max_steps;
   std::vector<std::string> objects;
   if (a.objects.empty()) {
@@ -126,11 +126,11 @@ void rollout(const RolloutArgs& a) {
   }
   if (image > 0) task.image_width = task.image_height = image;
   const bool render = !a.video.empty() || (!expert && policy_image_size(*policies[0]) > 0);
-  const auto effector = bench::make_effector(task, default_registry());
-  const bench::PolicyControllerOptions pco{a.execute_horizon, a.flow_steps, a.seed};
-  const auto plan = bench::plan_episodes(task, objects, a.episodes, a.seed);
+  const auto effector = tasks::make_effector(task, default_registry());
+  const tasks::PolicyControllerOptions pco{a.execute_horizon, a.flow_steps, a.seed};
+  const auto plan = tasks::plan_episodes(task, objects, a.episodes, a.seed);
 
-  auto make_env = [&](int) { return bench::make_env(task, effector, render); };
+  auto make_env = [&](int) { return tasks::make_env(task, effector, render); };
   if (render || !expert) {
     // Fail once, clearly, before any episode: no EGL for the cameras (the renderer is made at the
     // first reset), or a policy that cannot drive this task.
@@ -141,7 +141,7 @@ void rollout(const RolloutArgs& a) {
       throw Error("vtla rollout", std::string(a.video.empty() ? "the policy reads camera images" : "--video") +
                                       ", which needs headless EGL rendering: " + e.what());
     }
-    if (!expert) bench::check_policy_fits(*policies[0], *env);
+    if (!expert) tasks::check_policy_fits(*policies[0], *env);
   }
   fs::create_directories(a.out);
   const bool video_file = !a.video.empty() && fs::path(a.video).extension() == ".mp4";
@@ -149,23 +149,23 @@ void rollout(const RolloutArgs& a) {
   if (a.plot) fs::create_directories(fs::path(a.out) / "plots");
   if (a.strip) fs::create_directories(fs::path(a.out) / "tactile");
 
-  bench::PoolSpec spec;
+  tasks::PoolSpec spec;
   spec.workers = workers;
   spec.make_env = make_env;
-  spec.make_controller = [&](int w) -> std::unique_ptr<bench::Controller> {
-    if (expert) return bench::make_expert({a.touch == "on", 0, 3});
-    return std::make_unique<bench::PolicyController>(policies[static_cast<size_t>(w)], pco);
+  spec.make_controller = [&](int w) -> std::unique_ptr<tasks::Controller> {
+    if (expert) return tasks::make_expert({a.touch == "on", 0, 3});
+    return std::make_unique<tasks::PolicyController>(policies[static_cast<size_t>(w)], pco);
   };
   const int media_n = video_file ? 1 : (a.media_episodes > 0 ? a.media_episodes : a.episodes);
   if (!a.video.empty() || a.plot || a.strip)
-    spec.make_recorder = [&](const bench::EpisodePlan& p) -> std::unique_ptr<bench::EpisodeRecorder> {
+    spec.make_recorder = [&](const tasks::EpisodePlan& p) -> std::unique_ptr<tasks::EpisodeRecorder> {
       if (p.index >= media_n) return nullptr;
-      bench::MediaOptions m;
+      tasks::MediaOptions m;
       if (!a.video.empty()) m.video = video_file ? a.video : (fs::path(a.video) / media_name(p, ".mp4")).string();
       if (a.plot) m.plot = (fs::path(a.out) / "plots" / media_name(p, ".png")).string();
       if (a.strip) m.tactile_strip = (fs::path(a.out) / "tactile" / media_name(p, ".png")).string();
       m.title = task.name + " episode " + std::to_string(p.index) + " (" + p.object + ")";
-      return bench::make_episode_media(task, m);
+      return tasks::make_episode_media(task, m);
     };
 
   std::string policy_text = expert ? "expert (touch " + a.touch + ")" : fs::path(a.policy).filename().string();
@@ -178,18 +178,18 @@ void rollout(const RolloutArgs& a) {
     std::cerr << "rollout: " << task.name << ", policy " << policy_text << ", " << a.episodes << " episodes on " << workers
               << " worker" << (workers > 1 ? "s" : "") << "\n";
 
-  std::vector<bench::EpisodeMetrics> rows;
+  std::vector<eval::EpisodeMetrics> rows;
   ProgressBar bar("episodes");
-  bench::run_pool(plan, spec, [&](bench::EpisodeResult& r) {
+  tasks::run_pool(plan, spec, [&](tasks::EpisodeResult& r) {
     rows.push_back(r.metrics);
     if (!a.quiet) bar.update(rows.size(), static_cast<size_t>(a.episodes), r.plan.object + (r.metrics.success ? " ok" : " fail"));
     return true;
   });
-  bench::write_text_atomic((fs::path(a.out) / "metrics.csv").string(), bench::metrics_csv(rows));
+  eval::write_text_atomic((fs::path(a.out) / "metrics.csv").string(), eval::metrics_csv(rows));
   const std::string title = task.name + ": policy " + policy_text + ", " + std::to_string(a.episodes) + " episodes, seed " +
                             std::to_string(a.seed);
-  const std::string summary = bench::summary_markdown(rows, title);
-  bench::write_text_atomic((fs::path(a.out) / "summary.md").string(), summary);
+  const std::string summary = eval::summary_markdown(rows, title);
+  eval::write_text_atomic((fs::path(a.out) / "summary.md").string(), summary);
   std::cout << summary;
 }
 

@@ -5,7 +5,7 @@
 #include "commands.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/safetensors.hpp"
-#include "vtla/tactile.hpp"
+#include "vtla/tactile/tactile.hpp"
 
 namespace vtla::cli {
 

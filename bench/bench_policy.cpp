@@ -18,7 +18,7 @@
 #include "vtla/core/encoder.hpp"
 #include "vtla/core/registry.hpp"
 #include "vtla/core/tensor_io.hpp"
-#include "vtla/policy.hpp"
+#include "vtla/policy/policy.hpp"
 
 namespace {
 

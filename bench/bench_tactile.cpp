@@ -5,8 +5,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "vtla/objtac_synth.hpp"
-#include "vtla/tactile.hpp"
+#include "vtla/synth/objtac.hpp"
+#include "vtla/tactile/tactile.hpp"
 
 namespace {
 

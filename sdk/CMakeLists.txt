@@ -1,8 +1,12 @@
 # libvtla: the public facade (composition, inspection, ...) that apps and third parties use.
 file(GLOB_RECURSE VTLA_SDK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-# src/sim (MuJoCo scenes, taxel sensing, EGL rendering) is built only with VTLA_WITH_SIM.
+# The folders that need MuJoCo (sim: scenes, taxels, EGL rendering; synth: synthetic ObjTac; tasks:
+# the manipulation tasks) are built only with VTLA_WITH_SIM; their headers are installed with them.
+set(VTLA_SIM_FOLDERS sim synth tasks)
 if(NOT VTLA_WITH_SIM)
-  list(FILTER VTLA_SDK_SOURCES EXCLUDE REGEX "/src/sim/")
+  foreach(folder ${VTLA_SIM_FOLDERS})
+    list(FILTER VTLA_SDK_SOURCES EXCLUDE REGEX "/src/${folder}/")
+  endforeach()
 endif()
 if(NOT VTLA_SDK_SOURCES)
   return()
@@ -15,17 +19,18 @@ target_include_directories(vtla PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(vtla PRIVATE VTLA_SDK_BUILDING)
-target_include_directories(vtla PRIVATE ${OpenCV_INCLUDE_DIRS} ${HDF5_C_INCLUDE_DIRS})
+# Internal headers are included by their path below src/ ("tasks/common/arm_rig.hpp").
+target_include_directories(vtla PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OpenCV_INCLUDE_DIRS} ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(vtla PUBLIC vtla::core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS})
 if(VTLA_WITH_SIM)
   target_link_libraries(vtla PRIVATE mujoco::mujoco OpenGL::EGL assimp::assimp)
 endif()
 install(TARGETS vtla EXPORT VtlaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-if(VTLA_WITH_SIM)
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-else()
-  # The simulator's headers; bench_metrics.hpp is plain C++ and stays.
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN sim.hpp EXCLUDE PATTERN objtac_synth.hpp EXCLUDE
-    REGEX "/bench(_(pick_place|pick_place_soft|hand|peg|policy|pool|media))?\\.hpp$" EXCLUDE)
+set(VTLA_HEADER_EXCLUDES)
+if(NOT VTLA_WITH_SIM)
+  foreach(folder ${VTLA_SIM_FOLDERS})
+    list(APPEND VTLA_HEADER_EXCLUDES PATTERN ${folder} EXCLUDE)
+  endforeach()
 endif()
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${VTLA_HEADER_EXCLUDES})

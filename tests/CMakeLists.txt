@@ -21,13 +21,13 @@ function(vtla_add_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=" TIMEOUT 600)
 endfunction()
 
-# Every folder of unit/ is one area (unit/sim only with VTLA_WITH_SIM); parity/ holds the
+# Every folder of unit/ is one area (unit/sim, unit/synth and unit/tasks only with VTLA_WITH_SIM); parity/ holds the
 # comparisons against PyTorch twins, one folder per plugin family.
 file(GLOB VTLA_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/unit
   ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
 list(SORT VTLA_TEST_AREAS)
 if(NOT VTLA_WITH_SIM)
-  list(REMOVE_ITEM VTLA_TEST_AREAS sim)
+  list(REMOVE_ITEM VTLA_TEST_AREAS sim synth tasks)
 endif()
 foreach(area ${VTLA_TEST_AREAS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/CMakeLists.txt)

@@ -1,11 +1,11 @@
-# peg_insertion (docs/sim.md, "peg_insertion"): the UR5 + parallel gripper with a Paxini-style pad
+# peg_insertion (docs/tasks.md, "peg_insertion"): the UR5 + parallel gripper with a Paxini-style pad
 # on each finger picks one peg standing on the table (seeded grid cell and yaw) and inserts it
 # into the fixed hole block. The hole is built for the episode's peg from wall boxes, its sides
 # `clearance_mm` from the peg's sides. Sizes are full extents in metres: square [side, side,
 # length], triangle (equilateral prism) [side, side, length], round [diameter, diameter, length].
 # Mass [kg] and friction are drawn uniformly per episode from the ranges.
 task: peg_insertion
-kind: peg_insertion
+kind: peg_insertion      # pick_place | pick_place_soft | pick_place_hand | peg_insertion (`vtla task list`)
 tactile_group: gripper
 robot: ../robots/ur5_gripper.urdf
 tactile_layout: ../sensors/paxini_gripper.yaml

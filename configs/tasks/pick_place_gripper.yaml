@@ -1,9 +1,9 @@
-# pick_place_gripper (docs/sim.md, "Benchmark tasks"): the UR5 + parallel gripper with a Paxini-style
+# pick_place_gripper (docs/tasks.md, "pick_place_gripper"): the UR5 + parallel gripper with a Paxini-style
 # pad on each finger picks one object from a seeded grid on the table and puts it on the plate.
 # Sizes are full extents in metres (cylinder: diameter, diameter, height); mass [kg] and friction
 # are drawn uniformly per episode from the ranges.
 task: pick_place_gripper
-kind: pick_place         # the environment (docs/sim.md): pick_place | pick_place_hand | peg_insertion
+kind: pick_place         # pick_place | pick_place_soft | pick_place_hand | peg_insertion (`vtla task list`)
 tactile_group: gripper   # the episode file's tactile group
 robot: ../robots/ur5_gripper.urdf
 tactile_layout: ../sensors/paxini_gripper.yaml

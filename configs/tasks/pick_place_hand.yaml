@@ -1,11 +1,11 @@
-# pick_place_hand (docs/sim.md, "Benchmark tasks"): the UR5 + the 16-joint four-finger hand with 11
+# pick_place_hand (docs/tasks.md, "pick_place_hand"): the UR5 + the 16-joint four-finger hand with 11
 # Paxini-style pads picks one bottle from a seeded grid on the table with a side (power) grasp and
 # stands it on the plate. Sizes are full extents in metres (cylinder: diameter, diameter, height),
 # sized for the hand's palm-to-fingertip hook (about 61 mm); mass [kg] and friction are drawn
 # uniformly per episode from the ranges.
 task: pick_place_hand
-kind: pick_place_hand    # the environment (docs/sim.md): pick_place | pick_place_hand | peg_insertion
-tactile_group: hand      # the episode file's tactile group (11 pads, 595 taxels)
+kind: pick_place_hand    # pick_place | pick_place_soft | pick_place_hand | peg_insertion (`vtla task list`)
+tactile_group: hand      # the episode file's tactile group (11 pads, 824 taxels)
 robot: ../robots/ur5_hand.urdf
 tactile_layout: ../sensors/paxini_hand.yaml
 end_effector:

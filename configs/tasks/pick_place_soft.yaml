@@ -1,4 +1,4 @@
-# pick_place_soft (docs/sim.md, "pick_place_soft"): the UR5 + parallel gripper with a Paxini-style
+# pick_place_soft (docs/tasks.md, "pick_place_soft"): the UR5 + parallel gripper with a Paxini-style
 # pad on each finger picks a soft object from a seeded grid on the table and puts it on the plate.
 # Both objects are unseen (held out of demonstrations). Each is a MuJoCo 2.2 composite soft body
 # (shape soft_box: <composite type="box">, a shell of particles on radial springs around a free
@@ -6,7 +6,7 @@
 # uses one spacing, so size[i] / (count[i] - 1) must agree), soft.stiffness each particle's radial
 # spring [N/m]; mass [kg], friction and stiffness are drawn uniformly per episode from the ranges.
 task: pick_place_soft
-kind: pick_place_soft    # the environment (docs/sim.md)
+kind: pick_place_soft    # pick_place | pick_place_soft | pick_place_hand | peg_insertion (`vtla task list`)
 tactile_group: gripper   # the episode file's tactile group
 robot: ../robots/ur5_gripper.urdf
 tactile_layout: ../sensors/paxini_gripper.yaml

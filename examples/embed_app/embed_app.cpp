@@ -17,10 +17,11 @@ int main(int argc, char** argv) {
     const vtla::EndEffector& ee = *policy.end_effector();
     std::cout << "composed " << policy.name() << ": " << ee.summary() << "\n";
 
-    // The robot at a home configuration; a chunk that moves the tool 2 cm up and opens to 5 cm.
+    // The robot at a home configuration facing the table (+x, inside the variant's workspace, tool
+    // down); a chunk that moves the tool 2 cm up and opens to 5 cm.
     vtla::RobotState state;
     state.arm_q = Eigen::VectorXd::Zero(ee.arm_chain().dof());
-    state.arm_q << 0, -1.5708, 1.5708, -1.5708, -1.5708, 0;
+    state.arm_q << 3.14159, -1.5708, 1.5708, -1.5708, -1.5708, 0;
     state.effector_q = Eigen::VectorXd::Zero(static_cast<int>(ee.effector_joint_names().size()));
     Eigen::MatrixXd chunk = Eigen::MatrixXd::Zero(2, ee.action_space().dim);
     for (int h = 0; h < 2; ++h) {

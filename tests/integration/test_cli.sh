@@ -132,7 +132,7 @@ if [ ! -e "$tmp/x.png" ]; then ok; else bad "tactile: a failed render left $tmp/
 printf 'name: x\npads:\n  - {name: a, grid: [2, 2], pitch_mm: 3, at: [0, 0], colour: red}\n' >"$tmp/badlayout.yaml"
 expect_error tactile.layout.bad "badlayout.yaml:3:.*unknown key 'colour'" -- "$vtla" tactile layout "$tmp/badlayout.yaml"
 
-# objtac probe and datagen: bad input is one clear line (the datagen run itself is test_objtac_synth).
+# objtac probe and datagen: bad input is one clear line (the datagen run itself is test_synth).
 expect_error objtac.probe.missing "$tmp/nowhere: not a folder" -- "$vtla" objtac probe "$tmp/nowhere"
 mkdir -p "$tmp/probe_empty"
 expect_error objtac.probe.empty "no touches found" -- "$vtla" objtac probe "$tmp/probe_empty"
@@ -144,6 +144,7 @@ if "$vtla" --help 2>/dev/null | grep -q "datagen"; then
   expect_error datagen.nonempty "dg_full: already exists and is not an empty folder" -- "$vtla" datagen objtac --out "$tmp/dg_full" --quiet
   # task files: list, and show's errors and pictures (skipped where there is no EGL)
   expect_ok task.list "^pick_place_gripper  kind pick_place  objects can,coffee_bottle" -- "$vtla" task list
+  expect_ok task.kinds "^kind pick_place_soft: " -- "$vtla" task list
   expect_error task.show.object "no object 'teapot' \\(objects: can, coffee_bottle" -- "$vtla" task show --object teapot --out "$tmp/show"
   expect_error task.show.task "task 'nowhere'" -- "$vtla" task show --task nowhere --out "$tmp/show"
   if "$vtla" task show --size 32 --steps 5 --out "$tmp/show" >"$tmp/out" 2>"$tmp/err"; then

@@ -12,3 +12,8 @@ policy:
     type: end_effector.parallel_gripper
     urdf: ../../robots/ur5_gripper.urdf
     state: eef
+    # The tasks' decoding (configs/tasks/*.yaml): a rollout executes the policy's decoded commands,
+    # so `vtla rollout` refuses a policy whose relative_to or workspace differs from the task's.
+    relative_to: chunk_start
+    workspace_min: [0.1, -0.5, 0.02]
+    workspace_max: [0.8, 0.5, 0.6]

@@ -155,6 +155,15 @@ Eigen::VectorXd ArmEffector::encode_state(const RobotState& state) const {
 }
 
 std::vector<EffectorCommand> ArmEffector::decode(const Eigen::MatrixXd& actions, const RobotState& current) const {
+  return decode_chunk(actions, current, solve_ik_);
+}
+
+std::vector<EffectorCommand> ArmEffector::decode_poses(const Eigen::MatrixXd& actions, const RobotState& current) const {
+  return decode_chunk(actions, current, false);
+}
+
+std::vector<EffectorCommand> ArmEffector::decode_chunk(const Eigen::MatrixXd& actions, const RobotState& current,
+                                                       bool ik) const {
   check_action_chunk(actions, action_space_.names, type_ + ": decode");
   check_state(current, false, "decode");
   const Eigen::Isometry3d start = chain_.forward(current.arm_q);
@@ -172,7 +181,7 @@ std::vector<EffectorCommand> ArmEffector::decode(const Eigen::MatrixXd& actions,
     cmd.tool_pose = poses[k].pose;
     cmd.clamped = poses[k].clamped;
     decode_tail(actions.row(static_cast<Eigen::Index>(k)).tail(tail_dim_).transpose(), cmd);
-    if (solve_ik_) {
+    if (ik) {
       const IkResult r = chain_.inverse(cmd.tool_pose, seed, ik_);
       // arm_q is always filled: the solution, the solver's best effort, or (when it gave none)
       // the seed, i.e. "hold"; ik_converged tells which.
@@ -192,6 +201,13 @@ Eigen::VectorXd ArmEffector::encode_action(const EffectorCommand& target, const 
   const Eigen::VectorXd tail = encode_tail(target);
   Eigen::VectorXd out(kPoseActionDim + tail.size());
   out << pose, tail;
+  return out;
+}
+
+ConfigNode ArmEffector::decoding_config() const {
+  ConfigNode out = ConfigNode::map(config_.loc());
+  for (const char* key : {"root_link", "tip_link", "state", "relative_to", "workspace_min", "workspace_max"})
+    out.set(key, config_.at(key), config_.key_loc(key));
   return out;
 }
 

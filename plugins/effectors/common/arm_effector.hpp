@@ -50,6 +50,7 @@ class ArmEffector : public EndEffector {
   std::vector<std::string> state_names() const override;
   Eigen::VectorXd encode_state(const RobotState& state) const override;
   std::vector<EffectorCommand> decode(const Eigen::MatrixXd& actions, const RobotState& current) const override;
+  std::vector<EffectorCommand> decode_poses(const Eigen::MatrixXd& actions, const RobotState& current) const override;
   Eigen::VectorXd encode_action(const EffectorCommand& target, const RobotState& reference) const override;
 
   const RobotModel& model() const override { return model_; }
@@ -57,6 +58,8 @@ class ArmEffector : public EndEffector {
   std::vector<std::string> effector_joint_names() const override;
   Eigen::Isometry3d tool_pose(const RobotState& state) const override;
   std::string summary() const override;
+  // root_link, tip_link, state, relative_to, workspace_min, workspace_max.
+  ConfigNode decoding_config() const override;
 
  protected:
   // Reads the common parameters, loads the URDF and builds the arm chain; errors name the config
@@ -79,6 +82,8 @@ class ArmEffector : public EndEffector {
   // The effector's part of summary(), e.g. "fingers a+b, max width 0.085 m".
   virtual std::string effector_summary() const = 0;
 
+  // decode() and decode_poses(): the chunk's poses from `current`, IK when `ik`.
+  std::vector<EffectorCommand> decode_chunk(const Eigen::MatrixXd& actions, const RobotState& current, bool ik) const;
   // Checks sizes and finiteness of a state; `need_effector`: effector_q must be present.
   void check_state(const RobotState& state, bool need_effector, const std::string& what) const;
   // Location of a config key, for error context ("file.yaml:4:3: tip_link").

@@ -32,6 +32,19 @@ class DualEncoder : public vtla::Encoder {
       for (const auto& key : children_.back()->input_keys())
         if (std::find(keys_.begin(), keys_.end(), key) == keys_.end()) keys_.push_back(key);
     }
+    // Every child sees the one observation, so children that share a tactile key must read it in
+    // one form (an image encoder and a raw-force encoder on one group: list them as two policy encoders).
+    for (const auto& key : keys_)
+      for (size_t i = 0; i < children_.size(); ++i)
+        for (size_t j = i + 1; j < children_.size(); ++j)
+          if (reads(*children_[i], key) && reads(*children_[j], key) &&
+              children_[i]->tactile_form(key) != children_[j]->tactile_form(key))
+            throw vtla::Error(list[j].loc().str() + ": encoder.dual: encoders." + std::to_string(j) + " (" +
+                              list[j].at("type").as_string() + ") reads '" + key + "' as " +
+                              vtla::tactile_form_name(children_[j]->tactile_form(key)) + " but encoders." +
+                              std::to_string(i) + " (" + list[i].at("type").as_string() + ") reads it as " +
+                              vtla::tactile_form_name(children_[i]->tactile_form(key)) +
+                              "; children share one observation, so list them as separate policy encoders");
     for (size_t i = 1; i < children_.size(); ++i)
       if (children_[i]->output_width() != children_[0]->output_width())
         throw vtla::Error(list[i].loc().str() + ": encoder.dual: encoders." + std::to_string(i) + " (" +
@@ -43,6 +56,12 @@ class DualEncoder : public vtla::Encoder {
 
   std::vector<std::string> input_keys() const override { return keys_; }
   int64_t output_width() const override { return children_[0]->output_width(); }
+  // The form of the children that read `key` (they agree: checked at construction).
+  vtla::TactileForm tactile_form(const std::string& key) const override {
+    for (const auto& child : children_)
+      if (reads(*child, key)) return child->tactile_form(key);
+    return vtla::TactileForm::Image;
+  }
 
   vtla::Tokens encode(const vtla::Observation& obs) override {
     std::vector<torch::Tensor> x, valid, ar;
@@ -105,6 +124,11 @@ class DualEncoder : public vtla::Encoder {
   }
 
  private:
+  static bool reads(const vtla::Encoder& e, const std::string& key) {
+    const auto keys = e.input_keys();
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  }
+
   std::vector<std::shared_ptr<vtla::Encoder>> children_;
   std::vector<std::string> keys_;
 };

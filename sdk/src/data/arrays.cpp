@@ -1,4 +1,4 @@
-#include "vtla/arrays.hpp"
+#include "vtla/data/arrays.hpp"
 
 #include "vtla/core/error.hpp"
 

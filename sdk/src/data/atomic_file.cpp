@@ -1,4 +1,4 @@
-#include "atomic_file.hpp"
+#include "data/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -1,5 +1,5 @@
 // EpisodeDataset: (episode, t) samples with observation history and padded action chunks.
-#include "vtla/episode_dataset.hpp"
+#include "vtla/data/episode_dataset.hpp"
 
 #include <algorithm>
 #include <cstring>

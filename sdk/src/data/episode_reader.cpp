@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "h5_util.hpp"
+#include "data/h5_util.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/episodes.hpp"
+#include "vtla/data/episodes.hpp"
 
 namespace vtla {
 

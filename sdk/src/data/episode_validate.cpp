@@ -1,6 +1,6 @@
 // Shape rules of an in-memory Episode (docs/data.md, "Episode format").
 #include "vtla/core/error.hpp"
-#include "vtla/episodes.hpp"
+#include "vtla/data/episodes.hpp"
 
 namespace vtla {
 

@@ -1,10 +1,10 @@
 // EpisodeWriter: builds the whole file under a temp name, renames it into place on finish().
 #include <hdf5.h>
 
-#include "atomic_file.hpp"
-#include "h5_util.hpp"
+#include "data/atomic_file.hpp"
+#include "data/h5_util.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/episodes.hpp"
+#include "vtla/data/episodes.hpp"
 
 namespace vtla {
 

@@ -1,4 +1,4 @@
-#include "h5_util.hpp"
+#include "data/h5_util.hpp"
 
 #include <cstring>
 #include <mutex>

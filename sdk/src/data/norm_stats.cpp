@@ -1,5 +1,5 @@
 // Normalisation statistics: accumulation (Welford, double precision) and the safetensors file.
-#include "vtla/norm_stats.hpp"
+#include "vtla/data/norm_stats.hpp"
 
 #include <algorithm>
 #include <cmath>

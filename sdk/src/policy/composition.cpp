@@ -1,4 +1,4 @@
-#include "vtla/composition.hpp"
+#include "vtla/policy/composition.hpp"
 
 #include <dlfcn.h>
 

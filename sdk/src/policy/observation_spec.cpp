@@ -1,4 +1,4 @@
-#include "observation_spec.hpp"
+#include "policy/observation_spec.hpp"
 
 #include <cstring>
 
@@ -44,6 +44,7 @@ ObservationSpec ObservationSpec::from_config(const ConfigNode& block) {
   s.image_size_ = c.at("image_size").as_int();
   s.prompt_ = c.at("prompt").as_string();
   const ConfigNode& groups = c.at("tactile");
+  s.tactile_block_ = groups;
   if (!groups.is_sequence() && !groups.is_null())
     throw Error(groups.loc().str() + ": policy.observation.tactile must be a list of {key, layout, size, mode}");
   for (size_t i = 0; i < groups.size(); ++i) {
@@ -62,18 +63,43 @@ ObservationSpec ObservationSpec::from_config(const ConfigNode& block) {
   return s;
 }
 
-void ObservationSpec::restrict_to(const std::vector<std::string>& keys_read) {
-  auto read = [&](const std::string& k) { return std::find(keys_read.begin(), keys_read.end(), k) != keys_read.end(); };
-  cameras_.erase(std::remove_if(cameras_.begin(), cameras_.end(), [&](const std::string& c) { return !read(c); }), cameras_.end());
-  tactile_.erase(std::remove_if(tactile_.begin(), tactile_.end(), [&](const TactileGroup& g) { return !read(g.key); }),
+void ObservationSpec::restrict_to(const std::vector<KeyRead>& reads) {
+  auto read = [&](const std::string& k, const TactileForm* form) {
+    return std::any_of(reads.begin(), reads.end(), [&](const KeyRead& r) { return r.key == k && (!form || r.form == *form); });
+  };
+  cameras_.erase(std::remove_if(cameras_.begin(), cameras_.end(), [&](const std::string& c) { return !read(c, nullptr); }),
+                 cameras_.end());
+  tactile_.erase(std::remove_if(tactile_.begin(), tactile_.end(), [&](const TactileGroup& g) { return !read(g.key, nullptr); }),
                  tactile_.end());
+  const TactileForm image = TactileForm::Image, forces = TactileForm::Forces;
+  for (auto& g : tactile_) {
+    g.as_image = read(g.key, &image);
+    g.as_forces = read(g.key, &forces);
+  }
 }
 
-torch::Tensor render_tactile(const TactileGroup& group, const torch::Tensor& forces) {
+const TactileGroup* ObservationSpec::find_tactile(const std::string& key) const {
+  for (const auto& g : tactile_)
+    if (g.key == key) return &g;
+  return nullptr;
+}
+
+void check_forces(const TactileGroup& group, const torch::Tensor& forces) {
   const int n = group.layout.total_taxels();
   if (forces.dim() != 3 || forces.size(1) != n || forces.size(2) != 3)
     throw Error(group.key, "expected raw taxel forces [B," + std::to_string(n) + ",3] (layout " + group.layout_path +
                                "), got " + shape_str(forces));
+  torch::Tensor finite = torch::isfinite(forces);
+  if (!finite.all().item<bool>()) {
+    auto bad = torch::nonzero(finite.logical_not())[0];
+    throw Error(group.key, "force at [" + std::to_string(bad[0].item<int64_t>()) + "," + std::to_string(bad[1].item<int64_t>()) +
+                               "," + std::to_string(bad[2].item<int64_t>()) + "] is not finite");
+  }
+}
+
+torch::Tensor render_tactile(const TactileGroup& group, const torch::Tensor& forces) {
+  const int n = group.layout.total_taxels();
+  check_forces(group, forces);
   torch::Tensor f = forces.to(torch::kFloat64).contiguous().cpu();
   const int64_t B = f.size(0), S = group.image.size;
   torch::Tensor out = torch::empty({B, S, S, 3}, torch::kUInt8);
@@ -100,8 +126,15 @@ torch::Tensor render_tactile(const TactileGroup& group, const torch::Tensor& for
   return out.permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0).mul_(2.0).sub_(1.0).contiguous();
 }
 
-Observation ObservationSpec::prepare(const Observation& obs) const {
-  Observation out = obs;
+Observation PreparedObservation::view(const std::vector<std::string>& forces_keys) const {
+  Observation out = obs;  // tensors are shared, not copied
+  for (const auto& k : forces_keys) out.tactile[k] = forces.at(k);
+  return out;
+}
+
+PreparedObservation ObservationSpec::prepare(const Observation& obs) const {
+  PreparedObservation out;
+  out.obs = obs;
   int64_t batch = -1;
   auto check_batch = [&](const std::string& key, const torch::Tensor& t) {
     if (batch < 0) batch = t.size(0);
@@ -116,15 +149,16 @@ Observation ObservationSpec::prepare(const Observation& obs) const {
   for (const auto& g : tactile_) {
     const torch::Tensor& t = obs.tensor(g.key);
     check_batch(g.key, t);
-    if (t.dim() == 3) {
-      if (!torch::isfinite(t).all().item<bool>()) {
-        auto bad = torch::nonzero(torch::isfinite(t).logical_not())[0];
-        throw Error(g.key, "force at [" + std::to_string(bad[0].item<int64_t>()) + "," +
-                               std::to_string(bad[1].item<int64_t>()) + "," + std::to_string(bad[2].item<int64_t>()) +
-                               "] is not finite");
+    if (g.as_forces) {
+      try {
+        check_forces(g, t);
+      } catch (const Error& e) {
+        throw e.with_context("an encoder reads '" + g.key + "' as raw forces");
       }
-      out.tactile[g.key] = render_tactile(g, t);
+      out.forces[g.key] = t.to(torch::kFloat32);
+      out.obs.tactile[g.key] = out.forces[g.key];
     }
+    if (g.as_image && t.dim() == 3) out.obs.tactile[g.key] = render_tactile(g, t);  // checks the forces
   }
   return out;
 }
@@ -133,9 +167,15 @@ std::vector<ObservationKey> ObservationSpec::keys(int64_t state_dim) const {
   std::vector<ObservationKey> k;
   for (const auto& cam : cameras_)
     k.push_back({cam, {image_size_, image_size_, 3}, "uint8", "RGB camera image (or float [3,S,S] in [-1,1])"});
-  for (const auto& g : tactile_)
+  for (const auto& g : tactile_) {
+    const std::string image = "rendered into a " + std::to_string(g.image.size) + "x" + std::to_string(g.image.size) +
+                              " tactile image";
+    const std::string read = g.as_forces && g.as_image ? "read as forces and " + image
+                             : g.as_forces            ? "read as forces"
+                                                      : image;
     k.push_back({g.key, {g.layout.total_taxels(), 3}, "float32",
-                 "raw taxel forces fx,fy,fz [N], pads in the order of " + g.layout_path});
+                 "raw taxel forces fx,fy,fz [N], pads in the order of " + g.layout_path + " (" + read + ")"});
+  }
   if (state_dim > 0) k.push_back({"state", {state_dim}, "float32", "proprioception (the end-effector's encode_state)"});
   return k;
 }

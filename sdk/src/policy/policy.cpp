@@ -1,18 +1,18 @@
-#include "vtla/policy.hpp"
+#include "vtla/policy/policy.hpp"
 
 #include <cmath>
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
-#include "policy_impl.hpp"
+#include "policy/policy_impl.hpp"
 #include "vtla/core/action_head.hpp"
 #include "vtla/core/encoder.hpp"
 #include "vtla/core/end_effector.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/fusion.hpp"
 #include "vtla/core/registry.hpp"
-#include "weight_sources.hpp"
+#include "policy/weight_sources.hpp"
 
 namespace vtla {
 
@@ -82,10 +82,28 @@ Policy Policy::from_node(const ConfigNode& config, PluginRegistry& registry, con
   impl->config = c.checked_config();
   const ConfigNode& policy = impl->config.at("policy");
   impl->spec = detail::ObservationSpec::from_config(policy.at("observation"));
-  std::vector<std::string> keys_read;
-  for (const auto& enc : c.encoders())
-    for (const auto& k : enc->input_keys()) keys_read.push_back(k);
-  impl->spec.restrict_to(keys_read);
+  std::vector<detail::KeyRead> reads;
+  for (size_t i = 0; i < c.encoders().size(); ++i) {
+    const Encoder& enc = *c.encoders()[i];
+    std::vector<std::string> forces;
+    for (const auto& k : enc.input_keys()) {
+      const TactileForm form = k.rfind("tactile/", 0) == 0 ? enc.tactile_form(k) : TactileForm::Image;
+      if (form == TactileForm::Forces) {
+        // The declared group gives the taxel count and pad order the forces are checked against.
+        if (!impl->spec.find_tactile(k)) {
+          const ConfigNode& block = policy.at("encoders")[i];
+          throw Error(block.loc().str() + ": policy.encoders." + std::to_string(i) + " (" + block.at("type").as_string() +
+                      ") reads '" + k + "' as raw forces, but policy.observation.tactile (" +
+                      impl->spec.tactile_block().loc().str() + ") does not declare it; add {key: " + k +
+                      ", layout: <sensors/....yaml>} so its taxel count and pad order are known");
+        }
+        forces.push_back(k);
+      }
+      reads.push_back({k, form});
+    }
+    impl->forces_keys.push_back(std::move(forces));
+  }
+  impl->spec.restrict_to(reads);
   const ConfigNode& head = policy.at("action_head");
   impl->head_state_dim = head.get_int("state_dim", -1);
   impl->meta = options.meta;
@@ -163,15 +181,21 @@ torch::Tensor Policy::Impl::head_state(const torch::Tensor& state) const {
   return torch::constant_pad_nd(state, {0, head_state_dim - state.size(1)}, 0.0);
 }
 
+detail::PreparedObservation Policy::Impl::prepared(const Observation& raw, torch::Tensor& state) const {
+  detail::PreparedObservation p = spec.prepare(raw);
+  state = normalised_state(raw, composition.end_effector()->state_dim());
+  p.obs.state = state;
+  return p;
+}
+
 Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool use_cache) {
   if (meta) throw Error("policy", "built on the meta device for inspection; compose without meta to run it");
-  Observation obs = spec.prepare(raw);
-  const int64_t ee_state = composition.end_effector()->state_dim();
-  state = normalised_state(raw, ee_state);
-  obs.state = state;
+  const detail::PreparedObservation obs = prepared(raw, state);
   std::vector<Tokens> groups;
-  for (const auto& enc : composition.encoders()) {
-    Tokens t = enc->encode(obs);
+  const auto& encoders = composition.encoders();
+  for (size_t i = 0; i < encoders.size(); ++i) {
+    // Each encoder sees its tactile groups in its own form (a view: the tensors are shared).
+    Tokens t = forces_keys[i].empty() ? encoders[i]->encode(obs.obs) : encoders[i]->encode(obs.view(forces_keys[i]));
     t.check();
     groups.push_back(std::move(t));
   }
@@ -194,9 +218,16 @@ Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool
 }
 
 Observation Policy::prepare(const Observation& raw) const {
-  Observation obs = impl_->spec.prepare(raw);
-  obs.state = impl_->normalised_state(raw, state_dim());
-  return obs;
+  torch::Tensor state;
+  return impl_->prepared(raw, state).obs;
+}
+
+Observation Policy::prepare(const Observation& raw, size_t encoder) const {
+  if (encoder >= impl_->forces_keys.size())
+    throw Error("prepare", "encoder " + std::to_string(encoder) + " out of range: the policy has " +
+                               std::to_string(impl_->forces_keys.size()) + " encoders");
+  torch::Tensor state;
+  return impl_->prepared(raw, state).view(impl_->forces_keys[encoder]);
 }
 
 torch::Tensor Policy::predict(const Observation& obs, const ActOptions& options) {
@@ -234,7 +265,7 @@ ActionChunk Policy::act(const Observation& obs, const std::vector<RobotState>& c
       rs.arm_q = Eigen::VectorXd::Zero(ee.arm_chain().dof());
       rs.effector_q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(ee.effector_joint_names().size()));
     }
-    chunk.commands.push_back(ee.decode(m, rs));
+    chunk.commands.push_back(options.solve_ik ? ee.decode(m, rs) : ee.decode_poses(m, rs));
   }
   return chunk;
 }

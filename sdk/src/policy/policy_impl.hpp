@@ -5,11 +5,11 @@
 #include <utility>
 #include <vector>
 
-#include "observation_spec.hpp"
+#include "policy/observation_spec.hpp"
 #include "vtla/core/module.hpp"
-#include "vtla/composition.hpp"
-#include "vtla/norm_stats.hpp"
-#include "vtla/policy.hpp"
+#include "vtla/policy/composition.hpp"
+#include "vtla/data/norm_stats.hpp"
+#include "vtla/policy/policy.hpp"
 
 namespace vtla {
 
@@ -19,6 +19,7 @@ struct Policy::Impl {
   Composition composition;
   ConfigNode config;  // checked (defaults filled, presets expanded, init keys stripped)
   detail::ObservationSpec spec;
+  std::vector<std::vector<std::string>> forces_keys;  // per encoder: the tactile keys it reads as raw forces
   std::optional<NormStats> stats;
   int64_t head_state_dim = -1;  // the head's `state_dim` key (-1: the head has none)
   bool meta = false;
@@ -28,6 +29,8 @@ struct Policy::Impl {
 
   torch::Tensor normalised_state(const Observation& obs, int64_t ee_state) const;
   torch::Tensor head_state(const torch::Tensor& state) const;  // zero-padded to head_state_dim
+  // The prepared observation with the normalised state (returned through `state` too).
+  detail::PreparedObservation prepared(const Observation& raw, torch::Tensor& state) const;
   Context context(const Observation& raw, torch::Tensor& state, bool use_cache);
   std::vector<std::pair<std::string, Module*>> modules() const;  // state-dict prefix, module
 };

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "policy_impl.hpp"
+#include "policy/policy_impl.hpp"
 #include "vtla/core/config_dirs.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/param_schema.hpp"

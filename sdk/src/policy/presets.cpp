@@ -1,7 +1,7 @@
 // `preset:` expansion (scale files define named blocks; variants name them).
 #include <set>
 
-#include "vtla/composition.hpp"
+#include "vtla/policy/composition.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla {

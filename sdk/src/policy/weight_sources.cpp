@@ -1,4 +1,4 @@
-#include "weight_sources.hpp"
+#include "policy/weight_sources.hpp"
 
 #include <cstdlib>
 #include <filesystem>

@@ -3,7 +3,7 @@
 // safetensors path (with an optional weight_map). Internal to libvtla.
 #include <string>
 
-#include "vtla/composition.hpp"
+#include "vtla/policy/composition.hpp"
 #include "vtla/core/tensor_map.hpp"
 
 namespace vtla::detail {

@@ -3,7 +3,7 @@
 // from eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA) when the extension exists, else
 // from eglGetDisplay(EGL_DEFAULT_DISPLAY). The context is desktop OpenGL, bound with no surface
 // (EGL_KHR_surfaceless_context): MuJoCo draws into its own offscreen framebuffer object.
-#include "egl_context.hpp"
+#include "sim/egl_context.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -14,7 +14,7 @@
 #include <mutex>
 #include <string>
 
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 

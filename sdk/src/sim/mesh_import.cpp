@@ -11,9 +11,9 @@
 #include <fstream>
 #include <limits>
 
-#include "../data/atomic_file.hpp"
+#include "data/atomic_file.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "vtla/core/error.hpp"
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 

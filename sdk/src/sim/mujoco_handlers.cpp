@@ -9,7 +9,7 @@
 #include <string>
 
 #include "vtla/core/error.hpp"
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 

@@ -8,8 +8,8 @@
 #include <memory>
 #include <mutex>
 
-#include "egl_context.hpp"
-#include "scene_impl.hpp"
+#include "sim/egl_context.hpp"
+#include "sim/scene_impl.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::sim {

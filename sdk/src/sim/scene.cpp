@@ -7,7 +7,7 @@
 #include <fstream>
 #include <memory>
 
-#include "scene_impl.hpp"
+#include "sim/scene_impl.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::sim {

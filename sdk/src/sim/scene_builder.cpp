@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "scene_impl.hpp"
+#include "sim/scene_impl.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::sim {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 

@@ -1,5 +1,5 @@
 // A layout's pads bound to a scene: forces per pad in layout order, then the sensor model.
-#include "scene_impl.hpp"
+#include "sim/scene_impl.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::sim {

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "vtla/core/error.hpp"
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 

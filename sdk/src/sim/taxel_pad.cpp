@@ -5,7 +5,7 @@
 // taxels. Reported: the force the other object exerts on the pad, fz = compression.
 #include <algorithm>
 
-#include "scene_impl.hpp"
+#include "sim/scene_impl.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::sim {

@@ -12,7 +12,7 @@
 #include <mutex>
 #include <sstream>
 
-#include "scene_impl.hpp"
+#include "sim/scene_impl.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::sim::detail {

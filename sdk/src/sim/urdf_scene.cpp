@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "vtla/core/error.hpp"
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 

@@ -5,7 +5,7 @@
 
 #include "vtla/core/config.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/tactile.hpp"
+#include "vtla/tactile/tactile.hpp"
 
 namespace vtla::tactile {
 

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "vtla/core/error.hpp"
-#include "vtla/tactile.hpp"
+#include "vtla/tactile/tactile.hpp"
 
 namespace vtla::tactile {
 

@@ -2,7 +2,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vtla/core/error.hpp"
-#include "vtla/tactile.hpp"
+#include "vtla/tactile/tactile.hpp"
 
 namespace vtla::tactile {
 

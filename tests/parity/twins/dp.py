@@ -1,6 +1,7 @@
 """Plain-PyTorch twins of the Diffusion Policy plugins (no SDK code): the GroupNorm ResNet-18 trunk
 (torchvision's own blocks), robomimic-style spatial softmax, DP's ConditionalUnet1D written from
-its description in /work/shared/ANCHORS.md, and the squaredcos_cap_v2 DDPM/DDIM arithmetic as
+the architecture of real-stanford/diffusion_policy (Conv1d -> GroupNorm(8) -> Mish blocks, FiLM
+conditioning, docs/models/dp.md), and the squaredcos_cap_v2 DDPM/DDIM arithmetic as
 diffusers' schedulers compute it for DP's settings. Used by tests/parity/dp/make_fixtures.py and
 importable by bench/reference."""
 import math

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "vtla/arrays.hpp"
+#include "vtla/data/arrays.hpp"
 
 namespace vtla::test {
 

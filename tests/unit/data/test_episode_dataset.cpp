@@ -4,7 +4,7 @@
 
 #include "data_test_util.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/episode_dataset.hpp"
+#include "vtla/data/episode_dataset.hpp"
 
 namespace vtla {
 namespace {

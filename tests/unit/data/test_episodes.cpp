@@ -8,7 +8,7 @@
 
 #include "data_test_util.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/episodes.hpp"
+#include "vtla/data/episodes.hpp"
 
 namespace vtla {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "data_test_util.hpp"
 #include "vtla/core/error.hpp"
-#include "vtla/objtac.hpp"
+#include "vtla/objtac/format.hpp"
 
 namespace vtla {
 namespace {

@@ -505,6 +505,34 @@ TEST(ParallelGripper, UnreachableTargetIsReportedNotThrown) {
   EXPECT_FALSE(cmds[0].ik_converged);
 }
 
+TEST(ParallelGripper, DecodePosesIsDecodeWithoutIk) {
+  auto ee = gripper();
+  const vtla::RobotState s = home_state(*ee);
+  std::mt19937 rng(4);
+  const Eigen::MatrixXd chunk = random_chunk(*ee, 6, rng);
+  const auto full = ee->decode(chunk, s), poses = ee->decode_poses(chunk, s);
+  ASSERT_EQ(poses.size(), full.size());
+  for (size_t k = 0; k < full.size(); ++k) {
+    EXPECT_EQ(full[k].arm_q.size(), 6) << k;
+    EXPECT_EQ(poses[k].arm_q.size(), 0) << k;
+    EXPECT_FALSE(poses[k].ik_converged) << k;
+    EXPECT_TRUE(poses[k].tool_pose.isApprox(full[k].tool_pose, 1e-15)) << k;
+    EXPECT_EQ(poses[k].gripper_width, full[k].gripper_width) << k;
+    EXPECT_EQ(poses[k].effector_q, full[k].effector_q) << k;
+    EXPECT_EQ(poses[k].clamped, full[k].clamped) << k;
+  }
+}
+
+TEST(DexterousHand, DecodingConfigHoldsTheKeysThatDecideDecoding) {
+  auto ee = hand("relative_to: previous\n");
+  const vtla::ConfigNode c = ee->decoding_config();
+  EXPECT_EQ(c.keys(), (std::vector<std::string>{"root_link", "tip_link", "state", "relative_to", "workspace_min", "workspace_max"}));
+  EXPECT_EQ(c.at("relative_to").as_string(), "previous");
+  EXPECT_HAS(c.at("relative_to").loc().str(), "effector_test.yaml:");  // where the value was set
+  EXPECT_EQ(c.at("workspace_max").as_float_list(), (std::vector<double>{5, 5, 5}));
+  EXPECT_EQ(c.at("state").as_string(), "eef");  // a default, filled in by the schema
+}
+
 // ---------------------------------------------------------------------------------------------
 // Configuration errors
 

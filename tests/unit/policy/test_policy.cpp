@@ -10,13 +10,13 @@
 #include <iostream>
 
 #include "error_of.hpp"
-#include "vtla/composition.hpp"
+#include "vtla/policy/composition.hpp"
 #include "vtla/core/action_head.hpp"
 #include "vtla/core/encoder.hpp"
 #include "vtla/core/fusion.hpp"
 #include "vtla/core/registry.hpp"
 #include "vtla/core/tensor_io.hpp"
-#include "vtla/policy.hpp"
+#include "vtla/policy/policy.hpp"
 
 namespace fs = std::filesystem;
 using namespace vtla;
@@ -66,6 +66,27 @@ TEST(Policy, EveryVariantActsWithDecodedCommands) {
     EXPECT_TRUE(torch::isfinite(c.actions).all().item<bool>());
     ASSERT_EQ(c.commands.size(), 2u);
     EXPECT_EQ(static_cast<int64_t>(c.commands[0].size()), p.horizon());
+  }
+}
+
+TEST(Policy, ActWithoutIkKeepsThePosesAndLeavesJointTargetsEmpty) {
+  Policy p = random_policy("omnivtla", 6);
+  p.train(false);
+  std::vector<RobotState> robot;
+  Observation obs = p.example_observation(1, 2, &robot);
+  ActOptions without;
+  without.solve_ik = false;
+  const ActionChunk a = p.act(obs, robot), b = p.act(obs, robot, without);
+  EXPECT_TRUE(torch::equal(a.actions, b.actions));
+  ASSERT_EQ(b.commands.at(0).size(), a.commands.at(0).size());
+  for (size_t h = 0; h < a.commands[0].size(); ++h) {
+    const EffectorCommand &ik = a.commands[0][h], &poses = b.commands[0][h];
+    EXPECT_EQ(ik.arm_q.size(), 6) << h;  // the UR5's joint targets
+    EXPECT_EQ(poses.arm_q.size(), 0) << h;
+    EXPECT_FALSE(poses.ik_converged) << h;
+    EXPECT_TRUE(poses.tool_pose.isApprox(ik.tool_pose, 1e-15)) << h;
+    EXPECT_EQ(poses.gripper_width, ik.gripper_width) << h;
+    EXPECT_EQ(poses.effector_q, ik.effector_q) << h;
   }
 }
 
@@ -133,8 +154,8 @@ TEST(Inspect, DualVariantsHaveIdenticalCountsAtBothScales) {
 }
 
 TEST(Inspect, PaperScaleMatchesTheAnchorSizes) {
-  // Counts implied by the published sizes (ANCHORS: openpi gemma_2b / gemma_300m / SigLIP So400m,
-  // AnyTouch CLIP ViT-L/14), computed here from the sizes alone.
+  // Counts implied by the published sizes (openpi's gemma_2b / gemma_300m and SigLIP So400m/14,
+  // AnyTouch's CLIP ViT-L/14; docs/models/pi0.md, docs/models/vit.md), computed here from the sizes alone.
   auto vit = [](int64_t W, int64_t L, int64_t M, int64_t P, int64_t S, bool cls, int64_t extra_tokens, bool pre_ln,
                 bool patch_bias, int64_t proj, bool proj_bias) {
     int64_t n = (S / P) * (S / P) + (cls ? 1 : 0);

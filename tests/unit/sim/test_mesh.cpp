@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "error_of.hpp"
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 namespace {

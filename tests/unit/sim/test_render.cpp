@@ -6,7 +6,7 @@
 #include <cmath>
 #include <memory>
 
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "vtla/sim.hpp"
+#include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 namespace {

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "vtla/core/config.hpp"
-#include "vtla/tactile.hpp"
+#include "vtla/tactile/tactile.hpp"
 
 namespace vtla::tactile::test {
 

@@ -18,6 +18,9 @@ class VTLA_CORE_API Encoder : public Module {
   // Observation keys this encoder reads ("images/base", "tactile/gripper", "prompt", "state").
   virtual std::vector<std::string> input_keys() const = 0;
   virtual int64_t output_width() const = 0;
+  // The form in which this encoder reads tactile key `key` (one of its input_keys()): the rendered
+  // tactile image (the default) or the raw taxel forces. Composite encoders answer for their children.
+  virtual TactileForm tactile_form(const std::string& key) const;
   virtual Tokens encode(const Observation& obs) = 0;
   // Loads weights already renamed into this module's names (see WeightMap); the default is
   // load_state_dict. Encoders whose foreign layouts need reshaping (fused qkv ...) override it.

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "vtla/core/config.hpp"
 #include "vtla/core/export.hpp"
 #include "vtla/core/kinematics.hpp"
 #include "vtla/core/robot_types.hpp"
@@ -27,6 +28,10 @@ class VTLA_CORE_API EndEffector {
   // actions: H x dim, unnormalised. Rejects NaN/Inf with an Error naming step and dimension.
   // Relative parts integrate from `current` (the state when the chunk was predicted).
   virtual std::vector<EffectorCommand> decode(const Eigen::MatrixXd& actions, const RobotState& current) const = 0;
+  // decode() without IK: tool poses, effector joints and clamp flags only (arm_q empty,
+  // ik_converged false), for callers that want actions, not joint targets. The default runs
+  // decode() and drops arm_q; effectors that solve IK override it to skip the solve.
+  virtual std::vector<EffectorCommand> decode_poses(const Eigen::MatrixXd& actions, const RobotState& current) const;
   // One action that decode() would turn into `target` from `reference` (used to record demos).
   virtual Eigen::VectorXd encode_action(const EffectorCommand& target, const RobotState& reference) const = 0;
 
@@ -36,6 +41,11 @@ class VTLA_CORE_API EndEffector {
   // Tool pose of a state by FK over the arm chain.
   virtual Eigen::Isometry3d tool_pose(const RobotState& state) const = 0;
   virtual std::string summary() const = 0;  // one line for `vtla inspect`
+  // The parameters besides the type that decide what an action and a state mean (frames,
+  // relative_to, workspace ...): a map of the checked config values, locations kept, so that two
+  // effectors (a policy's and an environment's) can be compared key by key before one's actions
+  // drive the other. The default, an empty map, leaves only the type, dims and joints to compare.
+  virtual ConfigNode decoding_config() const;
 };
 
 }  // namespace vtla

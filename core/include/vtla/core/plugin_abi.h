@@ -19,7 +19,8 @@
 
 #include <stdint.h>
 
-#define VTLA_PLUGIN_ABI_VERSION 2u
+/* 3: Encoder::tactile_form, EndEffector::decode_poses and EndEffector::decoding_config. */
+#define VTLA_PLUGIN_ABI_VERSION 3u
 #define VTLA_PLUGIN_API_VERSION 1u
 #define VTLA_PLUGIN_ENTRY_SYMBOL "vtla_plugin_init"
 

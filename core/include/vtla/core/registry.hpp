@@ -48,7 +48,8 @@ class VTLA_CORE_API PluginRegistry : public PluginHost {
 
   // Loads one library; throws Error on any failed check (the library's types are not added).
   void load_library(const std::string& path);
-  // Loads every lib*.so in `dir` (sorted); failures are kept in diagnostics(), not thrown.
+  // Loads every regular file named libvtla_*.so in `dir` (sorted; other files are ignored);
+  // failures are kept in diagnostics(), not thrown.
   // Returns the number of libraries loaded.
   int scan_directory(const std::string& dir);
   // scan_directory over default_search_dirs(), skipping directories already scanned.
@@ -69,7 +70,8 @@ class VTLA_CORE_API PluginRegistry : public PluginHost {
   std::shared_ptr<ActionHead> create_action_head(const ConfigNode& block, const BuildOptions& build) override;
   std::shared_ptr<EndEffector> create_end_effector(const ConfigNode& block, const BuildOptions& build) override;
 
-  // The checked block (defaults filled) as the factory would see it; for `vtla config resolve --checked`.
+  // The checked block (defaults filled) as the factory would see it; the create_* calls run it
+  // before the factory.
   ConfigNode check_block(const std::string& kind, const ConfigNode& block) const;
 
  private:

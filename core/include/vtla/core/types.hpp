@@ -1,6 +1,7 @@
 #pragma once
-// The data that flows between plugins (DESIGN §4). Tensors are torch::Tensor so gradients flow
-// across plugin boundaries during end-to-end training; geometry (end-effector commands) is Eigen.
+// The data that flows between plugins (docs/architecture.md, "Layers and data flow"). Tensors are
+// torch::Tensor so gradients flow across plugin boundaries during end-to-end training; geometry
+// (end-effector commands) is Eigen.
 #include <functional>
 #include <map>
 #include <string>
@@ -16,6 +17,7 @@ namespace vtla {
 // One (batched) observation, keyed by observation name:
 //   images["images/base"], images["images/wrist"]: uint8 [B,H,W,3] or float [B,3,H,W] in [-1,1]
 //   tactile["tactile/<group>"]: raw taxel forces [B,n_taxels,3] in newtons, or tactile images
+//     [B,3,S,S] in [-1,1]; an encoder sees the form its tactile_form(key) names (TactileForm)
 //   state: [B,S] proprioception;  prompt: one string per batch element.
 struct VTLA_CORE_API Observation {
   std::map<std::string, torch::Tensor> images;
@@ -30,6 +32,15 @@ struct VTLA_CORE_API Observation {
   bool has(const std::string& key) const;
   std::vector<std::string> keys() const;
 };
+
+// How an encoder reads a tactile group `tactile/<group>`. Users always feed raw forces; the Policy
+// hands each encoder the form it names:
+//   Image:  the tactile image [B,3,S,S] float in [-1,1], rendered through the group's sensor layout
+//           (the paper's recipe, docs/tactile.md);
+//   Forces: the raw taxel forces [B,n,3] in newtons, pads in the layout's order, checked (shape,
+//           finite) but otherwise untouched.
+enum class TactileForm { Image, Forces };
+inline const char* tactile_form_name(TactileForm f) { return f == TactileForm::Forces ? "forces" : "image"; }
 
 // A group of tokens produced by one encoder. `ar` are pi0's causal-block marks: a key k is visible
 // to query q iff cumsum(ar)[k] <= cumsum(ar)[q] (and both are valid).
@@ -65,7 +76,8 @@ struct VTLA_CORE_API Context {
 };
 
 // A chunk of actions: normalised actions [B,H,A] and their decoding into robot commands
-// (commands[b][h]) by the end-effector.
+// (commands[b][h]) by the end-effector: tool poses, effector joints and, unless IK was skipped
+// (ActOptions::solve_ik, or an effector configured without IK), the IK joint targets arm_q.
 struct VTLA_CORE_API ActionChunk {
   torch::Tensor actions;                          // [B,H,A], normalised
   std::vector<std::vector<EffectorCommand>> commands;  // [B][H]

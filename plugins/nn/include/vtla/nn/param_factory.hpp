@@ -1,6 +1,6 @@
 #pragma once
 // Parameter creation for plugin modules. LibTorch's stock layers allocate on CPU in their
-// constructors, and Module::to(kMeta) throws in 1.13 (DESIGN §6), so every parameter is created
+// constructors, and Module::to(kMeta) throws in LibTorch 1.13, so every parameter is created
 // here directly with the build's TensorOptions: on `meta` nothing is allocated (paper-scale
 // counting), otherwise values are drawn on CPU from a generator seeded by BuildOptions::seed and
 // moved to the target device/dtype. Without random_init the tensors are zeros (weights follow).

@@ -1,0 +1,4 @@
+# Synthetic ObjTac (built with VTLA_WITH_SIM): the object table, label-following physics, the touch
+# process, and `vtla datagen objtac --scale 0.02` end to end (read back, synchronised, linear probe).
+vtla_add_test(test_synth SOURCES test_synth_objtac.cpp LINK vtla::vtla)
+add_dependencies(test_synth vtla_cli)

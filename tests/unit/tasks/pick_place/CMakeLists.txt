@@ -1,0 +1,4 @@
+# pick_place_gripper: the task file and its errors, a scripted-expert episode that succeeds for a
+# fixed seed, and `vtla datagen demos --n 2` read back by the episode reader.
+vtla_add_test(test_tasks_pick_place SOURCES test_pick_place.cpp LINK vtla::vtla)
+add_dependencies(test_tasks_pick_place vtla_cli vtla_plugin_parallel_gripper)
