@@ -14,16 +14,9 @@
 #include "vtla/core/fusion.hpp"
 #include "vtla/core/registry.hpp"
 
-namespace vtla::test {
+#include "build_registry.hpp"
 
-inline PluginRegistry& registry() {
-  static PluginRegistry* reg = [] {
-    auto* r = new PluginRegistry();
-    r->scan_directory(VTLA_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+namespace vtla::test {
 
 inline BuildOptions cpu_build(uint64_t seed = 0, bool meta = false) {
   BuildOptions b;

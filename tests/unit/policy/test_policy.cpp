@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "build_registry.hpp"
 #include "error_of.hpp"
 #include "vtla/policy/composition.hpp"
 #include "vtla/core/action_head.hpp"
@@ -24,14 +25,7 @@ using vtla::test::error_of;
 
 namespace {
 
-PluginRegistry& registry() {
-  static PluginRegistry* reg = [] {
-    auto* r = new PluginRegistry();
-    r->scan_directory(VTLA_PLUGIN_DIR);
-    return r;
-  }();
-  return *reg;
-}
+using test::registry;
 
 std::string variant(const std::string& name) { return std::string(VTLA_SOURCE_DIR) + "/configs/variants/" + name + ".yaml"; }
 

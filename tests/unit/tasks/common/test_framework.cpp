@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 
+#include "build_registry.hpp"
 #include "error_of.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/registry.hpp"
@@ -22,14 +23,7 @@ namespace fs = std::filesystem;
 
 const std::string kTasks = std::string(VTLA_SOURCE_DIR) + "/configs/tasks";
 
-PluginRegistry& registry() {
-  static PluginRegistry* r = [] {
-    auto* reg = new PluginRegistry();
-    reg->scan_directory(VTLA_PLUGIN_DIR);
-    return reg;
-  }();
-  return *r;
-}
+using test::registry;
 
 TEST(TaskFramework, EveryShippedTaskFileHasAKindOfTheTable) {
   std::set<std::string> table, used;

@@ -16,6 +16,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "build_registry.hpp"
 #include "error_of.hpp"
 #include "tactile_probe.hpp"
 #include "vtla/tasks/task.hpp"
@@ -36,14 +37,7 @@ const std::string kVtla = std::string(VTLA_BINARY_DIR) + "/bin/vtla";
 const std::string kVariant = std::string(VTLA_SOURCE_DIR) + "/configs/variants/omnivtla.yaml";
 const std::string kHandVariant = std::string(VTLA_SOURCE_DIR) + "/configs/variants/omnivtla_hand.yaml";
 
-PluginRegistry& registry() {
-  static PluginRegistry* r = [] {
-    auto* reg = new PluginRegistry();
-    reg->scan_directory(VTLA_PLUGIN_DIR);
-    return reg;
-  }();
-  return *r;
-}
+using test::registry;
 
 // A short task: episodes end (as timeouts) after `steps` control steps.
 TaskConfig short_task(int steps) {

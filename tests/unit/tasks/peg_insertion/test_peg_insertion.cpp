@@ -12,6 +12,7 @@
 #include <regex>
 #include <sstream>
 
+#include "build_registry.hpp"
 #include "error_of.hpp"
 #include "vtla/tasks/task.hpp"
 #include "vtla/tasks/peg_insertion.hpp"
@@ -23,14 +24,7 @@ namespace {
 
 const std::string kTask = std::string(VTLA_SOURCE_DIR) + "/configs/tasks/peg_insertion.yaml";
 
-PluginRegistry& registry() {
-  static PluginRegistry* r = [] {
-    auto* reg = new PluginRegistry();
-    reg->scan_directory(VTLA_PLUGIN_DIR);
-    return reg;
-  }();
-  return *r;
-}
+using test::registry;
 
 // The horizontal distance from the hole's axis to each wall's inner face, from the compiled
 // wall boxes: centre, orientation (box x = outward normal) and half thickness.

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "build_registry.hpp"
 #include "error_of.hpp"
 #include "vtla/tasks/task.hpp"
 #include "vtla/tasks/pick_place.hpp"
@@ -19,14 +20,7 @@ namespace {
 const std::string kTask = std::string(VTLA_SOURCE_DIR) + "/configs/tasks/pick_place_gripper.yaml";
 const std::string kVtla = std::string(VTLA_BINARY_DIR) + "/bin/vtla";
 
-PluginRegistry& registry() {
-  static PluginRegistry* r = [] {
-    auto* reg = new PluginRegistry();
-    reg->scan_directory(VTLA_PLUGIN_DIR);
-    return reg;
-  }();
-  return *r;
-}
+using test::registry;
 
 TEST(PickPlaceTask, TaskFile) {
   const TaskConfig t = TaskConfig::load(kTask);

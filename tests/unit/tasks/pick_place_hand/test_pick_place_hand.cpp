@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "build_registry.hpp"
 #include "error_of.hpp"
 #include "vtla/tasks/task.hpp"
 #include "vtla/tasks/pick_place_hand.hpp"
@@ -15,14 +16,7 @@ namespace {
 
 const std::string kTask = std::string(VTLA_SOURCE_DIR) + "/configs/tasks/pick_place_hand.yaml";
 
-PluginRegistry& registry() {
-  static PluginRegistry* r = [] {
-    auto* reg = new PluginRegistry();
-    reg->scan_directory(VTLA_PLUGIN_DIR);
-    return reg;
-  }();
-  return *r;
-}
+using test::registry;
 
 TEST(PickPlaceHandTask, TaskFile) {
   const TaskConfig t = TaskConfig::load(kTask);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "build_registry.hpp"
 #include "error_of.hpp"
 #include "vtla/tasks/task.hpp"
 #include "vtla/tasks/pick_place_soft.hpp"
@@ -20,14 +21,7 @@ namespace {
 const std::string kTask = std::string(VTLA_SOURCE_DIR) + "/configs/tasks/pick_place_soft.yaml";
 const std::string kVtla = std::string(VTLA_BINARY_DIR) + "/bin/vtla";
 
-PluginRegistry& registry() {
-  static PluginRegistry* r = [] {
-    auto* reg = new PluginRegistry();
-    reg->scan_directory(VTLA_PLUGIN_DIR);
-    return reg;
-  }();
-  return *r;
-}
+using test::registry;
 
 const TaskConfig& task() {
   static const TaskConfig t = TaskConfig::load(kTask);
