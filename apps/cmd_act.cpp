@@ -1,8 +1,16 @@
 // vtla act CONFIG --obs FILE --out FILE: one observation in, one action chunk out.
 //   vtla act configs/variants/omnivtla.yaml --random-init --example-obs obs.safetensors
 //   vtla act configs/variants/omnivtla.yaml --random-init --obs obs.safetensors --prompt "..." --out chunk.safetensors
+//   vtla act configs/variants/vla_pi0.yaml --scale paper --random-init --profile --repeat 3
+//     (no --obs: an example observation; times each stage, median of 3 after a warm-up)
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include <torch/torch.h>
 
@@ -11,6 +19,7 @@
 #include "vtla/core/error.hpp"
 #include "vtla/core/tensor_io.hpp"
 #include "vtla/policy/policy.hpp"
+#include "vtla/policy/threading.hpp"
 
 namespace fs = std::filesystem;
 
@@ -92,6 +101,50 @@ void write_chunk(const std::string& path, const ActionChunk& chunk) {
   save_tensors(path, out, {{"format", "vtla-action-chunk"}});
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double peak_rss_gb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / (1024.0 * 1024.0);  // ru_maxrss is in KiB on Linux
+}
+
+// --profile: one warm-up act(), then `repeat` timed ones; prints each stage's median wall time
+// and one machine-readable line (bench/paper_scale.sh reads it).
+void profile_act(Policy& policy, const Observation& obs, const std::vector<RobotState>& robot, ActOptions options,
+                 int repeat, double compose_s) {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<double>> stages;
+  std::vector<double> totals;
+  for (int r = 0; r <= repeat; ++r) {
+    std::vector<StageTime> times;
+    options.timings = &times;
+    const auto t0 = std::chrono::steady_clock::now();
+    policy.act(obs, robot, options);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "\ract %d/%d (%s): %.1f ms", r, repeat, r == 0 ? "warm-up" : "timed", ms);
+    if (r == 0) continue;
+    totals.push_back(ms);
+    for (const StageTime& t : times) {
+      if (!stages.count(t.stage)) order.push_back(t.stage);
+      stages[t.stage].push_back(t.ms);
+    }
+  }
+  std::fprintf(stderr, "\n");
+  const double total = median(totals);
+  std::printf("%s, %s\n", policy.composition().name().c_str(), threading_info().summary().c_str());
+  std::printf("| stage | median ms | share |\n|---|---|---|\n");
+  for (const std::string& s : order)
+    std::printf("| %s | %.2f | %.1f%% |\n", s.c_str(), median(stages[s]), 100.0 * median(stages[s]) / total);
+  std::printf("| act() | %.2f | |\n", total);
+  std::printf("act_ms=%.3f compose_s=%.2f repeats=%d threads=%d rss_gb=%.2f\n", total, compose_s, repeat,
+              threading_info().intra_op, peak_rss_gb());
+}
+
 }  // namespace
 
 void add_act_command(CLI::App& app) {
@@ -100,8 +153,8 @@ void add_act_command(CLI::App& app) {
     std::string config, weights, obs, out, example, scale, prompt;
     std::vector<std::string> sets;
     uint64_t seed = 0;
-    int steps = 0;
-    bool random_init = false, no_cache = false;
+    int steps = 0, threads = 0, repeat = 3;
+    bool random_init = false, no_cache = false, profile = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("config", a->config, "Variant config (or a checkpoint directory written by Policy::save)")->required();
@@ -116,16 +169,26 @@ void add_act_command(CLI::App& app) {
   cmd->add_option("--set", a->sets, "Override a.b.c=value, repeatable");
   cmd->add_flag("--random-init", a->random_init, "Compose with fresh weights instead of the init: sources");
   cmd->add_flag("--no-cache", a->no_cache, "Recompute the prefix at every flow step (for comparison)");
+  cmd->add_option("--threads", a->threads, "LibTorch intra-op and OpenBLAS threads (default: the config's runtime.threads)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_flag("--profile", a->profile,
+                "Time each stage (prepare, encoders, fusion, head, decode): median of --repeat after a warm-up; "
+                "without --obs on an example observation");
+  cmd->add_option("--repeat", a->repeat, "Timed act() calls for --profile (default 3)")->check(CLI::Range(1, 1000));
   cmd->callback([a] {
+    const auto t0 = std::chrono::steady_clock::now();
     Policy policy = [&] {
       if (fs::is_directory(a->config)) return Policy::load(a->config, default_registry());
       PolicyOptions o;
       o.scale = a->scale;
       o.overrides = a->sets;
       if (a->random_init) o.overrides.push_back("runtime.seed=" + std::to_string(a->seed));
+      if (a->threads > 0) o.overrides.push_back("runtime.threads=" + std::to_string(a->threads));
       o.random_init = a->random_init || !a->weights.empty();
       return Policy::from_config(a->config, default_registry(), o);
     }();
+    if (a->threads > 0) set_threads(a->threads);  // a checkpoint directory carries its own runtime.threads
+    const double compose_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!a->weights.empty()) {
       Policy ckpt = Policy::load(a->weights, default_registry());
       policy.load_state_dict(ckpt.state_dict(), true);
@@ -135,16 +198,23 @@ void add_act_command(CLI::App& app) {
       write_example(a->example, policy, a->seed);
       return;
     }
-    if (a->obs.empty() || a->out.empty()) throw Error("act", "--obs FILE and --out FILE are required (or --example-obs FILE)");
+    if (!a->profile && (a->obs.empty() || a->out.empty()))
+      throw Error("act", "--obs FILE and --out FILE are required (or --example-obs FILE, or --profile)");
     std::vector<RobotState> robot;
     std::string prompt = a->prompt;
     if (prompt.empty()) prompt = policy.config().at("policy").at("observation").at("prompt").as_string();
-    Observation obs = read_observation(a->obs, policy, prompt, robot);
+    Observation obs = a->obs.empty() ? policy.example_observation(1, a->seed, &robot)
+                                     : read_observation(a->obs, policy, prompt, robot);
+    if (a->obs.empty() && !a->prompt.empty()) obs.prompt.assign(1, a->prompt);
     policy.train(false);
     ActOptions options;
     options.seed = a->seed;
     options.steps = a->steps;
     options.use_cache = !a->no_cache;
+    if (a->profile) {
+      profile_act(policy, obs, robot, options, a->repeat, compose_s);
+      if (a->out.empty()) return;
+    }
     ActionChunk chunk = policy.act(obs, robot, options);
     write_chunk(a->out, chunk);
     std::cout << "wrote " << a->out << ": actions " << shape_string(shape_of(chunk.actions)) << ", "

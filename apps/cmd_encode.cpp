@@ -11,6 +11,7 @@
 #include "vtla/core/error.hpp"
 #include "vtla/core/registry.hpp"
 #include "vtla/core/tensor_io.hpp"
+#include "vtla/policy/threading.hpp"
 
 namespace vtla::cli {
 
@@ -21,6 +22,7 @@ void add_encode_command(CLI::App& app) {
     std::vector<std::string> sets;
     bool random_init = false;
     uint64_t seed = 0;
+    int threads = 1;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("config", a->config, "Encoder block YAML (type: encoder.vit ...)")->required();
@@ -31,7 +33,9 @@ void add_encode_command(CLI::App& app) {
   cmd->add_option("--set", a->sets, "Override a.b.c=value, repeatable");
   cmd->add_option("--seed", a->seed, "Seed of --random-init");
   cmd->add_flag("--random-init", a->random_init, "Fresh weights instead of --weights");
+  cmd->add_option("--threads", a->threads, "LibTorch intra-op and OpenBLAS threads (default 1)")->check(CLI::Range(1, 256));
   cmd->callback([a] {
+    set_threads(a->threads);
     if (a->weights.empty() && !a->random_init) throw Error("encode", "--weights FILE or --random-init is required");
     ConfigNode block = load_config(a->config, a->sets);
     block.erase("init");

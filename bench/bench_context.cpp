@@ -1,5 +1,6 @@
 // Adds what every benchmark must report to Google Benchmark's context: LibTorch threads and the
-// BLAS actually loaded (OpenBLAS pthread vs the reference BLAS is a 20x difference here).
+// BLAS actually loaded and its threading build (OpenBLAS vs the reference BLAS is a 20x difference
+// here; the pthread build's pool fights LibTorch's OpenMP pool at more than one thread).
 #include <dlfcn.h>
 
 #include <string>
@@ -10,8 +11,16 @@
 namespace {
 std::string blas_in_use() {
   using ConfigFn = char* (*)();
-  if (auto fn = reinterpret_cast<ConfigFn>(dlsym(RTLD_DEFAULT, "openblas_get_config"))) return fn();
-  return "not OpenBLAS (reference BLAS or none loaded)";
+  using ParallelFn = int (*)();
+  auto config = reinterpret_cast<ConfigFn>(dlsym(RTLD_DEFAULT, "openblas_get_config"));
+  if (!config) return "not OpenBLAS (reference BLAS or none loaded)";
+  std::string s = config();
+  // The build decides whether GEMM shares LibTorch's OpenMP threads or runs a pool of its own.
+  if (auto parallel = reinterpret_cast<ParallelFn>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"))) {
+    const int p = parallel();
+    s += p == 2 ? " [openmp]" : p == 1 ? " [pthread]" : " [serial]";
+  }
+  return s;
 }
 
 struct ContextReporter {

@@ -3,13 +3,14 @@
 //   BM_ActNoCache    the same, recomputing the prefix at every flow step
 //   BM_Encoder       a CLIP-architecture ViT-B/16 at 224 px (a tactile encoder at a realistic size), GFLOPS
 //   BM_Sgemm         torch::mm at the encoder's MLP shape [197x768]x[768x3072], GFLOPS
+//   BM_Elementwise   LayerNorm, RMSNorm, softmax, GELU-tanh, RoPE at paper-scale shapes
+//   BM_Sgemm2048     torch::mm at 2048x2048x2048: the BLAS's peak, the FLOP limit of bench/paper_scale.sh
 // Threads: $VTLA_BENCH_THREADS (default 1) for LibTorch and OpenBLAS alike. With
 // $VTLA_BENCH_CKPT set, the policy is saved there first (with `example_obs.safetensors`) so the
 // Python twin (bench/reference/policy_torch.py) runs the same weights on the same input.
-#include <dlfcn.h>
-
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
@@ -19,6 +20,11 @@
 #include "vtla/core/registry.hpp"
 #include "vtla/core/tensor_io.hpp"
 #include "vtla/policy/policy.hpp"
+#include "vtla/policy/threading.hpp"
+#include "vtla/nn/activations.hpp"
+#include "vtla/nn/attention_plan.hpp"
+#include "vtla/nn/layers.hpp"
+#include "vtla/nn/param_factory.hpp"
 
 namespace {
 
@@ -27,10 +33,13 @@ int bench_threads() {
   return t ? std::max(1, std::atoi(t)) : 1;
 }
 
-void set_threads(int n) {
-  torch::set_num_threads(n);
-  using SetThreads = void (*)(int);
-  if (auto fn = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) fn(n);
+void set_threads(int n) { vtla::set_threads(n); }
+
+// Both thread counts as the run saw them (LibTorch intra-op, OpenBLAS).
+void count_threads(benchmark::State& state) {
+  const vtla::ThreadingInfo t = vtla::threading_info();
+  state.counters["threads"] = t.intra_op;
+  state.counters["blas_threads"] = t.blas;
 }
 
 vtla::PluginRegistry& registry() {
@@ -79,9 +88,15 @@ void run_act(benchmark::State& state, bool cache) {
   PolicyFixture& f = PolicyFixture::get();
   vtla::ActOptions o;
   o.use_cache = cache;
+  std::vector<vtla::StageTime> stages;
+  o.timings = &stages;
   torch::NoGradGuard no_grad;
   for (auto _ : state) benchmark::DoNotOptimize(f.policy.act(f.obs, {}, o).actions);
-  state.counters["threads"] = bench_threads();
+  // Mean wall ms per act() of each stage group: prepare, encoders, fusion (prefix pass), head, decode.
+  std::map<std::string, double> group;
+  for (const vtla::StageTime& t : stages) group["ms_" + t.stage.substr(0, t.stage.find_first_of(". "))] += t.ms;
+  for (const auto& [name, ms] : group) state.counters[name] = ms / static_cast<double>(state.iterations());
+  count_threads(state);
 }
 
 void BM_Act(benchmark::State& state) { run_act(state, true); }
@@ -114,7 +129,8 @@ void BM_Encoder(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(enc->encode(obs).x);
   state.counters["GFLOPS"] = benchmark::Counter(vit_flops(224, 16, 768, 12, 3072, true) * 1e-9,
                                                 benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["threads"] = bench_threads();
+  state.counters["GFLOP"] = vit_flops(224, 16, 768, 12, 3072, true) * 1e-9;  // per call
+  count_threads(state);
 }
 
 void BM_Sgemm(benchmark::State& state) {
@@ -125,15 +141,65 @@ void BM_Sgemm(benchmark::State& state) {
     benchmark::DoNotOptimize(c.data_ptr<float>());
   }
   state.counters["GFLOPS"] = benchmark::Counter(2.0 * 197 * 768 * 3072 * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["threads"] = bench_threads();
+  state.counters["GFLOP"] = 2.0 * 197 * 768 * 3072 * 1e-9;  // per call
+  count_threads(state);
+}
+
+// Element-wise and reduction kernels at paper-scale shapes, the work LibTorch's own threads do
+// (GEMMs aside): 0 LayerNorm [512,1152] (SigLIP, 2 images), 1 RMSNorm [560,2048] (Gemma prefix),
+// 2 softmax [8,560,560] (prefix attention), 3 GELU-tanh [560,16384] (Gemma MLP), 4 RoPE
+// [1,8,560,256] (prefix queries).
+void BM_Elementwise(benchmark::State& state) {
+  set_threads(bench_threads());
+  static const char* kNames[] = {"layer_norm", "rms_norm", "softmax", "gelu_tanh", "rope"};
+  const int64_t op = state.range(0);
+  vtla::BuildOptions build;
+  vtla::nn::ParamFactory pf(build);
+  vtla::nn::LayerNorm layer_norm(pf, 1152);
+  vtla::nn::RMSNorm rms_norm(pf, 2048);
+  const vtla::nn::RopeTable rope =
+      vtla::nn::RopeTable::make(torch::arange(560).unsqueeze(0), 256, 10000.0, torch::kCPU);
+  const std::vector<std::vector<int64_t>> shapes = {{512, 1152}, {560, 2048}, {8, 560, 560}, {560, 16384}, {1, 8, 560, 256}};
+  torch::Tensor x = torch::randn(shapes[static_cast<size_t>(op)]);
+  torch::NoGradGuard no_grad;
+  for (auto _ : state) {
+    torch::Tensor y;
+    switch (op) {
+      case 0: y = layer_norm.forward(x); break;
+      case 1: y = rms_norm.forward(x); break;
+      case 2: y = torch::softmax(x, -1); break;
+      case 3: y = vtla::nn::gelu_tanh(x); break;
+      default: y = rope.apply(x); break;
+    }
+    benchmark::DoNotOptimize(y.data_ptr<float>());
+  }
+  state.SetLabel(kNames[op]);
+  state.SetBytesProcessed(state.iterations() * x.nbytes());
+  count_threads(state);
+}
+
+// The FLOP limit's reference: a square SGEMM large enough to run at the BLAS's peak
+// (bench/paper_scale.sh divides analytic FLOPs by it).
+void BM_Sgemm2048(benchmark::State& state) {
+  set_threads(bench_threads());
+  torch::Tensor a = torch::randn({2048, 2048}), b = torch::randn({2048, 2048}), c = torch::empty({2048, 2048});
+  for (auto _ : state) {
+    torch::mm_out(c, a, b);
+    benchmark::DoNotOptimize(c.data_ptr<float>());
+  }
+  state.counters["GFLOPS"] = benchmark::Counter(2.0 * 2048 * 2048 * 2048 * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP"] = 2.0 * 2048 * 2048 * 2048 * 1e-9;  // per call
+  count_threads(state);
 }
 
 }  // namespace
 
-// CPU time is the process's (all threads), as the twin's time.process_time(): on this shared machine
-// wall time mostly measures the other jobs, and the GFLOPS counters are rates over CPU time.
-BENCHMARK(BM_Act)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
-BENCHMARK(BM_ActNoCache)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
-BENCHMARK(BM_Encoder)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime();
-BENCHMARK(BM_Sgemm)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime();
+// Wall time is what a user feels (bench/compare_policy.sh compares wall medians on a quiet machine);
+// the CPU column is the process's (all threads), and the GFLOPS counters are rates over wall time.
+BENCHMARK(BM_Act)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_ActNoCache)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_Encoder)->Unit(benchmark::kMillisecond)->MinTime(2.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_Sgemm)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_Elementwise)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->MinTime(0.5)->UseRealTime();
+BENCHMARK(BM_Sgemm2048)->Unit(benchmark::kMillisecond)->MinTime(1.0)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK_MAIN();

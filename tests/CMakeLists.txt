@@ -18,7 +18,10 @@ function(vtla_add_test name)
   # One ctest entry per executable: each process start loads LibTorch (~1 s), so per-case entries
   # would cost minutes. `ctest -R config` selects an area; gtest's own output names each case.
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=" TIMEOUT 600)
+  # ctest -j runs test processes side by side, more LibTorch threads than cores: OpenMP threads that
+  # spin-wait between parallel regions then take the cores the other processes need (a 30 s test
+  # ran 490 s). Passive waiting costs a little latency and nothing in results.
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=;OMP_WAIT_POLICY=PASSIVE" TIMEOUT 600)
 endfunction()
 
 # Every folder of unit/ is one area (unit/sim, unit/synth and unit/tasks only with VTLA_WITH_SIM); parity/ holds the

@@ -21,16 +21,21 @@ int64_t query_groups(const torch::Tensor& q, const torch::Tensor& k, const torch
   return H / Hkv;
 }
 
-// [B,Hkv,G,Nq,D] x [B,Hkv,1,D,Nk] -> scaled scores [B,Hkv,G,Nq,Nk] in float32.
+// Scaled scores [B,Hkv,G,Nq,Nk] in float32. The G query heads that share a key head are folded into
+// the rows of one matmul per key head, [G*Nq,D] x [D,Nk]: no broadcast copy of K per query head,
+// and one GEMM of G*Nq rows instead of G small ones (pi0's multi-query attention has G = 8).
 torch::Tensor scores_of(const torch::Tensor& q, const torch::Tensor& k, int64_t G, double scale) {
-  torch::Tensor qf = q.to(torch::kFloat32).reshape({q.size(0), k.size(1), G, q.size(2), q.size(3)});
-  torch::Tensor kf = k.to(torch::kFloat32).unsqueeze(2);
-  return torch::matmul(qf, kf.transpose(-1, -2)).mul_(scale);
+  const int64_t B = q.size(0), Hkv = k.size(1), Nq = q.size(2), D = q.size(3), Nk = k.size(2);
+  torch::Tensor qf = q.to(torch::kFloat32).contiguous().view({B, Hkv, G * Nq, D});
+  torch::Tensor s = torch::matmul(qf, k.to(torch::kFloat32).transpose(-1, -2));  // [B,Hkv,G*Nq,Nk]
+  return s.view({B, Hkv, G, Nq, Nk}).mul_(scale);
 }
 
+// probs [B,Hkv,G,Nq,Nk] x v [B,Hkv,Nk,D] -> [B,H,Nq,D], folded the same way.
 torch::Tensor weighted(const torch::Tensor& probs, const torch::Tensor& q, const torch::Tensor& v) {
-  torch::Tensor out = torch::matmul(probs, v.to(torch::kFloat32).unsqueeze(2));
-  return out.reshape({q.size(0), q.size(1), q.size(2), q.size(3)}).to(q.scalar_type());
+  const int64_t B = probs.size(0), Hkv = probs.size(1), G = probs.size(2), Nq = probs.size(3), Nk = probs.size(4);
+  torch::Tensor out = torch::matmul(probs.contiguous().view({B, Hkv, G * Nq, Nk}), v.to(torch::kFloat32));
+  return out.view({q.size(0), q.size(1), q.size(2), q.size(3)}).to(q.scalar_type());
 }
 }  // namespace
 

@@ -1,7 +1,10 @@
 #include "vtla/nn/gemma.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+
+#include <ATen/core/grad_mode.h>
 
 #include "vtla/core/error.hpp"
 #include "vtla/core/types.hpp"
@@ -40,8 +43,36 @@ GemmaMLP::GemmaMLP(ParamFactory& pf, const GemmaSizes& s) {
   down_proj = register_module("down_proj", std::make_shared<Linear>(pf, s.mlp_dim, s.width, false));
 }
 
+namespace {
+// Inference keeps each [tokens, mlp block] activation at or under 8 MiB. glibc serves allocations up
+// to its mmap threshold (at most 32 MiB) from a heap it reuses; larger ones get fresh pages that the
+// kernel zeroes on first touch. At paper scale the gate/up outputs are [560, 16384] fp32 = 37 MiB
+// in each of 18 layers, and those page faults cost a fifth of each GEMM (184 -> 149 GFLOPS).
+constexpr int64_t kActivationBytes = int64_t{8} << 20;
+}  // namespace
+
 torch::Tensor GemmaMLP::forward(const torch::Tensor& x) const {
-  return down_proj->forward(gelu_tanh(gate_proj->forward(x)) * up_proj->forward(x));
+  // Training keeps the plain graph (autograd needs the activations).
+  if (at::GradMode::is_enabled() || gate_proj->bias.defined() || up_proj->bias.defined() || down_proj->bias.defined())
+    return down_proj->forward(gelu_tanh(gate_proj->forward(x)) * up_proj->forward(x));
+  const int64_t mlp = gate_proj->out_features;
+  const torch::Tensor rows = x.reshape({-1, x.size(-1)});
+  const int64_t bytes = rows.size(0) * mlp * static_cast<int64_t>(x.element_size());
+  const int64_t blocks = std::max<int64_t>(1, (bytes + kActivationBytes - 1) / kActivationBytes);
+  // Blocks of the hidden units: down(gelu(gate x) * up x) = sum_j down_j(gelu(gate_j x) * up_j x),
+  // each weight block read once; the GELU and the product run in place.
+  const int64_t per = blocks == 1 ? mlp : ((mlp + blocks - 1) / blocks + 63) / 64 * 64;
+  torch::Tensor out;
+  for (int64_t start = 0; start < mlp; start += per) {
+    const int64_t n = std::min(per, mlp - start);
+    torch::Tensor g = torch::linear(rows, gate_proj->weight.narrow(0, start, n));
+    at::gelu_(g, "tanh");  // the kernel gelu_tanh() runs, written into g
+    g.mul_(torch::linear(rows, up_proj->weight.narrow(0, start, n)));
+    const torch::Tensor down = down_proj->weight.narrow(1, start, n).t();  // [n, W], a strided view
+    if (out.defined()) out.addmm_(g, down);
+    else out = torch::mm(g, down);
+  }
+  return out.reshape(x.sizes());
 }
 
 GemmaLayer::GemmaLayer(ParamFactory& pf, const GemmaSizes& s) : sizes(s) {

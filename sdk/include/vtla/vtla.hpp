@@ -13,7 +13,9 @@
 #include "vtla/core/rotation6d.hpp"
 #include "vtla/core/version.hpp"
 #include "vtla/policy/composition.hpp"
+#include "vtla/policy/flops.hpp"
 #include "vtla/policy/policy.hpp"
+#include "vtla/policy/threading.hpp"
 // Data formats (docs/data.md): episode HDF5, the training dataset, normalisation stats, ObjTac.
 #include "vtla/data/episode_dataset.hpp"
 #include "vtla/data/episodes.hpp"

@@ -1,7 +1,5 @@
 #include "vtla/policy/composition.hpp"
 
-#include <dlfcn.h>
-
 #include <iomanip>
 #include <sstream>
 
@@ -15,6 +13,7 @@
 #include "vtla/core/fusion.hpp"
 #include "vtla/core/param_schema.hpp"
 #include "vtla/core/registry.hpp"
+#include "vtla/policy/threading.hpp"
 
 namespace vtla {
 
@@ -129,12 +128,7 @@ RuntimeOptions runtime_options(const ConfigNode& config) {
   return o;
 }
 
-void apply_runtime(const RuntimeOptions& options) {
-  torch::set_num_threads(options.threads);
-  // OpenBLAS keeps its own pool; without this it and OpenMP oversubscribe the cores.
-  using SetThreads = void (*)(int);
-  if (auto fn = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) fn(options.threads);
-}
+void apply_runtime(const RuntimeOptions& options) { set_threads(options.threads); }
 
 BuildOptions build_options(const RuntimeOptions& runtime, const ComposeOptions& options) {
   BuildOptions b;

@@ -1,5 +1,6 @@
 #include "vtla/policy/policy.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include <ATen/CPUGeneratorImpl.h>
@@ -21,6 +22,30 @@ namespace {
 constexpr double kStdEps = 1e-6;  // pi0's z-score: (x - mean) / (std + 1e-6)
 
 torch::Tensor vec(const std::vector<float>& v) { return torch::tensor(v, torch::kFloat32); }
+
+// Appends the time since the last mark to ActOptions::timings (a no-op without one).
+class StageClock {
+ public:
+  explicit StageClock(std::vector<StageTime>* out) : out_(out), last_(std::chrono::steady_clock::now()) {}
+  void mark(const std::string& stage) {
+    if (!out_) return;
+    const auto now = std::chrono::steady_clock::now();
+    out_->push_back({stage, std::chrono::duration<double, std::milli>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  std::vector<StageTime>* out_;
+  std::chrono::steady_clock::time_point last_;
+};
+
+// "encoder.0 encoder.vit": the stage name of a composed module.
+std::string stage_name(const Composition& c, const std::string& kind, size_t index) {
+  size_t seen = 0;
+  for (const ModuleInfo& m : c.modules())
+    if (m.kind == kind && seen++ == index) return kind + (kind == "encoder" ? "." + std::to_string(index) : "") + " " + m.type;
+  return kind;
+}
 
 // Loads every recorded `init:` source into its module.
 void load_init_sources(Composition& c, const std::string& weights_dir) {
@@ -73,12 +98,13 @@ Policy Policy::from_node(const ConfigNode& config, PluginRegistry& registry, con
   ComposeOptions co;
   co.meta = options.meta;
   co.random_init = true;  // scratch blocks start random; loaded sources overwrite theirs
-  impl->composition = Composition::compose(expand_presets(config), registry, co);
+  const ConfigNode expanded = expand_presets(config);
+  apply_runtime(runtime_options(expanded));  // before composing: random init runs on these threads
+  impl->composition = Composition::compose(expanded, registry, co);
   Composition& c = impl->composition;
   if (!c.fusion() || !c.action_head())
     throw Error("policy", "a Policy needs policy.fusion and policy.action_head (this config composes only " +
                               std::to_string(c.modules().size()) + " module(s))");
-  apply_runtime(c.runtime());
   impl->config = c.checked_config();
   const ConfigNode& policy = impl->config.at("policy");
   impl->spec = detail::ObservationSpec::from_config(policy.at("observation"));
@@ -188,9 +214,12 @@ detail::PreparedObservation Policy::Impl::prepared(const Observation& raw, torch
   return p;
 }
 
-Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool use_cache) {
+Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool use_cache,
+                               std::vector<StageTime>* timings) {
   if (meta) throw Error("policy", "built on the meta device for inspection; compose without meta to run it");
+  StageClock clock(timings);
   const detail::PreparedObservation obs = prepared(raw, state);
+  clock.mark("prepare");
   std::vector<Tokens> groups;
   const auto& encoders = composition.encoders();
   for (size_t i = 0; i < encoders.size(); ++i) {
@@ -198,8 +227,10 @@ Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool
     Tokens t = forces_keys[i].empty() ? encoders[i]->encode(obs.obs) : encoders[i]->encode(obs.view(forces_keys[i]));
     t.check();
     groups.push_back(std::move(t));
+    if (timings) clock.mark(stage_name(composition, "encoder", i));
   }
   Context ctx = composition.fusion()->fuse(groups);
+  if (timings) clock.mark(stage_name(composition, "fusion", 0));
   if (!use_cache) {
     // Every step runs the prefix pass again; the first step uses the pass just made, so a
     // k-step sample costs k prefix passes, as a model without a cache would.
@@ -235,9 +266,11 @@ torch::Tensor Policy::predict(const Observation& obs, const ActOptions& options)
   // here (the result is an inference tensor: read it, copy it; in-place use outside needs .clone()).
   c10::InferenceMode inference;
   torch::Tensor state;
-  Context ctx = impl_->context(obs, state, options.use_cache);
+  Context ctx = impl_->context(obs, state, options.use_cache, options.timings);
+  StageClock clock(options.timings);
   torch::Generator gen = at::detail::createCPUGenerator(options.seed);
   torch::Tensor a = impl_->composition.action_head()->sample(ctx, impl_->head_state(state), gen, options.steps);
+  if (options.timings) clock.mark(stage_name(impl_->composition, "action_head", 0));
   return a.narrow(2, 0, action_dim());
 }
 
@@ -245,6 +278,7 @@ ActionChunk Policy::act(const Observation& obs, const std::vector<RobotState>& c
   c10::InferenceMode inference;
   ActionChunk chunk;
   chunk.actions = predict(obs, options);
+  StageClock clock(options.timings);
   const int64_t B = chunk.actions.size(0), H = chunk.actions.size(1), A = chunk.actions.size(2);
   if (!current.empty() && static_cast<int64_t>(current.size()) != B)
     throw Error("act", std::to_string(current.size()) + " robot states for a batch of " + std::to_string(B));
@@ -267,6 +301,7 @@ ActionChunk Policy::act(const Observation& obs, const std::vector<RobotState>& c
     }
     chunk.commands.push_back(options.solve_ik ? ee.decode(m, rs) : ee.decode_poses(m, rs));
   }
+  clock.mark("decode");
   return chunk;
 }
 
@@ -276,7 +311,7 @@ torch::Tensor Policy::loss(const Observation& obs, const torch::Tensor& actions,
     throw Error("actions", "expected [B," + std::to_string(H) + "," + std::to_string(A) + "], got " +
                                shape_string(shape_of(actions)));
   torch::Tensor state;
-  Context ctx = impl_->context(obs, state, /*use_cache=*/true);
+  Context ctx = impl_->context(obs, state, /*use_cache=*/true, nullptr);
   torch::Tensor a = actions.to(torch::kFloat32);
   if (impl_->stats) a = (a - vec(impl_->stats->actions.mean)) / (vec(impl_->stats->actions.std) + kStdEps);
   const int64_t head_a = impl_->composition.action_head()->action_dim();

@@ -31,7 +31,8 @@ struct Policy::Impl {
   torch::Tensor head_state(const torch::Tensor& state) const;  // zero-padded to head_state_dim
   // The prepared observation with the normalised state (returned through `state` too).
   detail::PreparedObservation prepared(const Observation& raw, torch::Tensor& state) const;
-  Context context(const Observation& raw, torch::Tensor& state, bool use_cache);
+  // Prepares, encodes and fuses; each stage's time goes to `timings` when given.
+  Context context(const Observation& raw, torch::Tensor& state, bool use_cache, std::vector<StageTime>* timings);
   std::vector<std::pair<std::string, Module*>> modules() const;  // state-dict prefix, module
 };
 

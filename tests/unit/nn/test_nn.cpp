@@ -1,11 +1,13 @@
 // The shared neural building blocks: attention against a direct formula, pi0 masks, RoPE, meta
-// parameters, seeded initialisation.
+// parameters, seeded initialisation (chunked and parallel for large tensors), the Gemma MLP's
+// blocked inference path against its training graph.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include "vtla/core/error.hpp"
 #include "vtla/nn/activations.hpp"
 #include "vtla/nn/attention.hpp"
+#include "vtla/nn/gemma.hpp"
 #include "vtla/nn/layers.hpp"
 
 using namespace vtla;
@@ -84,6 +86,51 @@ TEST(Params, SeededInitIsReproducibleAndChildSeedsDiffer) {
   b.random_init = false;
   nn::ParamFactory z(b);
   EXPECT_EQ(z.normal({8}, 1.0).abs().sum().item<double>(), 0.0);
+}
+
+TEST(Params, LargeTensorsDrawTheSameValuesAtAnyThreadCount) {
+  // Above 4M values a tensor is filled in chunks of its own generators, in parallel.
+  BuildOptions b;
+  b.seed = 3;
+  const int before = at::get_num_threads();
+  at::set_num_threads(1);
+  nn::ParamFactory one(b);
+  torch::Tensor w1 = one.normal({2100, 2100}, 0.02), u1 = one.uniform({4500000}, 0.5);
+  at::set_num_threads(2);
+  nn::ParamFactory two(b);
+  torch::Tensor w2 = two.normal({2100, 2100}, 0.02), u2 = two.uniform({4500000}, 0.5);
+  at::set_num_threads(before);
+  EXPECT_TRUE(torch::equal(w1, w2));
+  EXPECT_TRUE(torch::equal(u1, u2));
+  // The chunks are not copies of one another, and the statistics are those asked for.
+  torch::Tensor flat = w1.reshape({-1});
+  EXPECT_FALSE(torch::equal(flat.narrow(0, 0, 1000), flat.narrow(0, int64_t{1} << 22, 1000)));
+  EXPECT_NEAR(w1.std().item<double>(), 0.02, 1e-4);
+  EXPECT_NEAR(u1.abs().max().item<double>(), 0.5, 1e-3);
+  EXPECT_LE(u1.abs().max().item<double>(), 0.5);
+}
+
+TEST(Gemma, BlockedInferenceMlpMatchesTheTrainingGraph) {
+  // 300 tokens x 8192 hidden units = 9.8 MB per activation: inference runs the MLP in blocks of
+  // hidden units (down accumulated block by block); training runs the plain graph.
+  BuildOptions b;
+  b.seed = 11;
+  nn::ParamFactory pf(b);
+  nn::GemmaSizes s;
+  s.width = 64;
+  s.mlp_dim = 8192;
+  nn::GemmaMLP mlp(pf, s);
+  torch::Tensor x = torch::randn({1, 300, 64});
+  torch::Tensor plain = mlp.forward(x);  // grad mode on: the training graph
+  torch::Tensor blocked, small;
+  {
+    torch::NoGradGuard no_grad;
+    blocked = mlp.forward(x);
+    small = mlp.forward(x.narrow(1, 0, 3));  // one block: in place, no accumulation
+  }
+  EXPECT_LT((blocked - plain).abs().max().item<double>(), 1e-5 * plain.abs().max().item<double>());
+  EXPECT_TRUE(torch::allclose(small, plain.narrow(1, 0, 3), 1e-5, 1e-6));
+  EXPECT_EQ(blocked.sizes(), plain.sizes());
 }
 
 TEST(Norms, RmsNormUsesOnePlusWeight) {

@@ -9,3 +9,9 @@ target_link_libraries(test_policy PRIVATE ${CMAKE_DL_LIBS})
 add_dependencies(test_policy vtla_plugin_test_tactile_probe)
 # 100 AdamW steps for each of the paper's variants: the slowest test, give it room.
 set_tests_properties(test_policy PROPERTIES TIMEOUT 1200)
+
+# analytic_flops against a hand count, the matmuls a real tiny act() dispatches and the paper-scale pi0.
+vtla_add_test(test_flops SOURCES test_flops.cpp LINK vtla::vtla)
+
+# set_threads / threading_info and act()'s stage timings.
+vtla_add_test(test_threading SOURCES test_threading.cpp LINK vtla::vtla)

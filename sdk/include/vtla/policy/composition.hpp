@@ -96,7 +96,7 @@ VTLA_API ConfigNode expand_presets(const ConfigNode& config);
 // Checks the top-level keys and the runtime block of a resolved config (defaults filled).
 VTLA_API ConfigNode check_composition_config(const ConfigNode& config, const PluginRegistry& registry);
 VTLA_API RuntimeOptions runtime_options(const ConfigNode& config);
-// Sets LibTorch intra-/inter-op threads and OpenBLAS threads to options.threads.
+// set_threads(options.threads) (vtla/policy/threading.hpp): LibTorch intra-op and OpenBLAS threads.
 VTLA_API void apply_runtime(const RuntimeOptions& options);
 VTLA_API BuildOptions build_options(const RuntimeOptions& runtime, const ComposeOptions& options);
 

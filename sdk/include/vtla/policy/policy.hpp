@@ -41,6 +41,15 @@ struct VTLA_API PolicyOptions {
   std::string weights_dir;              // where named init sources live (see weight_sources.hpp)
 };
 
+// Wall-clock time of one stage of predict()/act(), in milliseconds: "prepare" (key checks, tactile
+// rendering, state normalisation), "encoder.N <type>", "fusion <type>" (for a prefix transformer:
+// the prefix pass that fills the KV cache), "action_head <type>" (all flow/diffusion steps) and, for act(),
+// "decode" (the end-effector, IK included).
+struct VTLA_API StageTime {
+  std::string stage;
+  double ms = 0;
+};
+
 struct VTLA_API ActOptions {
   int steps = 0;          // flow/diffusion steps; 0 = the head's default
   bool use_cache = true;  // false: the fusion is recomputed before every step (benchmarks, tests)
@@ -48,6 +57,8 @@ struct VTLA_API ActOptions {
   // false: act() decodes without IK (EndEffector::decode_poses): the commands hold the tool poses,
   // effector joints and clamp flags, arm_q stays empty. For callers that want actions or poses only.
   bool solve_ik = true;
+  // When set, receives one StageTime per stage, in order (profiling: `vtla act --profile`, benches).
+  std::vector<StageTime>* timings = nullptr;
 };
 
 // One camera, tactile group or the state, as the policy expects it.
