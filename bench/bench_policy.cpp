@@ -21,7 +21,6 @@
 #include "vtla/core/tensor_io.hpp"
 #include "vtla/policy/policy.hpp"
 #include "vtla/policy/threading.hpp"
-#include "vtla/nn/activations.hpp"
 #include "vtla/nn/attention_plan.hpp"
 #include "vtla/nn/layers.hpp"
 #include "vtla/nn/param_factory.hpp"
@@ -147,7 +146,8 @@ void BM_Sgemm(benchmark::State& state) {
 
 // Element-wise and reduction kernels at paper-scale shapes, the work LibTorch's own threads do
 // (GEMMs aside): 0 LayerNorm [512,1152] (SigLIP, 2 images), 1 RMSNorm [560,2048] (Gemma prefix),
-// 2 softmax [8,560,560] (prefix attention), 3 GELU-tanh [560,16384] (Gemma MLP), 4 RoPE
+// 2 softmax [8,560,560] (prefix attention), 3 GELU-tanh [560,16384] (Gemma MLP, into a kept
+// buffer: a fresh 37 MB output costs more in page faults than the GELU itself), 4 RoPE
 // [1,8,560,256] (prefix queries).
 void BM_Elementwise(benchmark::State& state) {
   set_threads(bench_threads());
@@ -161,6 +161,7 @@ void BM_Elementwise(benchmark::State& state) {
       vtla::nn::RopeTable::make(torch::arange(560).unsqueeze(0), 256, 10000.0, torch::kCPU);
   const std::vector<std::vector<int64_t>> shapes = {{512, 1152}, {560, 2048}, {8, 560, 560}, {560, 16384}, {1, 8, 560, 256}};
   torch::Tensor x = torch::randn(shapes[static_cast<size_t>(op)]);
+  torch::Tensor out = torch::empty_like(x);  // GELU writes into a kept buffer, as the blocked MLP does
   torch::NoGradGuard no_grad;
   for (auto _ : state) {
     torch::Tensor y;
@@ -168,7 +169,7 @@ void BM_Elementwise(benchmark::State& state) {
       case 0: y = layer_norm.forward(x); break;
       case 1: y = rms_norm.forward(x); break;
       case 2: y = torch::softmax(x, -1); break;
-      case 3: y = vtla::nn::gelu_tanh(x); break;
+      case 3: y = at::gelu_out(out, x, "tanh"); break;
       default: y = rope.apply(x); break;
     }
     benchmark::DoNotOptimize(y.data_ptr<float>());

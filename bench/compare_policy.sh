@@ -12,7 +12,10 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build-bench}
 reps=${REPS:-5}
 export CCACHE_BASEDIR=$root
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVTLA_BUILD_BENCH=ON -DVTLA_BUILD_TESTS=OFF >/dev/null
+# A build directory that exists is used as it is (it must have VTLA_BUILD_BENCH=ON); a new one is Release.
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVTLA_BUILD_BENCH=ON -DVTLA_BUILD_TESTS=OFF >/dev/null
+fi
 # Plugins are loaded at run time, so they are targets of their own: the ones omnivtla composes.
 plugins="vtla_plugin_vit vtla_plugin_dual vtla_plugin_text vtla_plugin_prefix_transformer vtla_plugin_flow_matching
   vtla_plugin_parallel_gripper"

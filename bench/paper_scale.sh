@@ -16,7 +16,8 @@ threads=${THREADS:-2}
 repeat=${REPEAT:-3}
 models=${PAPER_MODELS:-"vla_pi0 omnivtla"}
 export CCACHE_BASEDIR=$root
-if [ ! -x "$build/bin/vtla" ] || [ ! -x "$build/bin/bench_policy" ]; then
+# A build directory that exists is used as it is (it must have VTLA_BUILD_BENCH=ON); a new one is Release.
+if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVTLA_BUILD_BENCH=ON -DVTLA_BUILD_TESTS=OFF >/dev/null
 fi
 cmake --build "$build" -j2 --target vtla_cli bench_policy vtla_plugin_vit vtla_plugin_dual vtla_plugin_text \

@@ -6,7 +6,11 @@ scale: tiny
 runtime:
   device: cpu
   dtype: float32
-  threads: 2   # LibTorch intra-op threads; OpenBLAS is set to the same so they do not oversubscribe
+  # LibTorch intra-op and OpenBLAS threads (one pool: OpenBLAS on OpenMP). 1 here: a tiny act() at
+  # batch 1 is ~600 small ops, most below the size worth splitting: 2 threads ran 0.85-1.27x as fast
+  # as 1 (bench/compare_policy.sh), and 1 leaves the other core to tests or rollout workers running
+  # beside it. Batches, training and the paper scale do scale with threads: give them --threads N.
+  threads: 1
   seed: 0
 presets:
   # --- pi0 family -------------------------------------------------------------------------

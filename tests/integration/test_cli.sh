@@ -38,7 +38,7 @@ expect_ok plugins.verbose "    urdf \(path\)" -- "$vtla" plugins -v
 # config resolve
 expect_ok config.resolve "^  end_effector:" -- "$vtla" config resolve configs/variants/omnivtla.yaml
 expect_ok config.resolve.base "^scale: tiny" -- "$vtla" config resolve configs/variants/omnivtla.yaml
-expect_ok config.resolve.set "threads: 1$" -- "$vtla" config resolve configs/variants/omnivtla.yaml --set runtime.threads=1
+expect_ok config.resolve.set "threads: 3$" -- "$vtla" config resolve configs/variants/omnivtla.yaml --set runtime.threads=3
 expect_error config.missing "no/such.yaml" -- "$vtla" config resolve no/such.yaml
 printf 'a: [1, 2\nb: 3\n' >"$tmp/broken.yaml"
 expect_error config.malformed "broken.yaml:[0-9]+" -- "$vtla" config resolve "$tmp/broken.yaml"

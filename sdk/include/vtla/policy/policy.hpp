@@ -57,7 +57,8 @@ struct VTLA_API ActOptions {
   // false: act() decodes without IK (EndEffector::decode_poses): the commands hold the tool poses,
   // effector joints and clamp flags, arm_q stays empty. For callers that want actions or poses only.
   bool solve_ik = true;
-  // When set, receives one StageTime per stage, in order (profiling: `vtla act --profile`, benches).
+  // When set, one StageTime per stage is appended, in order, each call (profiling: `vtla act
+  // --profile`, bench_policy). Timing adds a clock read per stage and changes no result.
   std::vector<StageTime>* timings = nullptr;
 };
 
