@@ -32,8 +32,6 @@ int bench_threads() {
   return t ? std::max(1, std::atoi(t)) : 1;
 }
 
-void set_threads(int n) { vtla::set_threads(n); }
-
 // Both thread counts as the run saw them (LibTorch intra-op, OpenBLAS).
 void count_threads(benchmark::State& state) {
   const vtla::ThreadingInfo t = vtla::threading_info();
@@ -59,7 +57,7 @@ struct PolicyFixture {
       o.random_init = true;
       o.overrides = {"runtime.threads=" + std::to_string(bench_threads())};
       auto* fx = new PolicyFixture{vtla::Policy::from_config(VTLA_SOURCE_DIR "/configs/variants/omnivtla.yaml", registry(), o), {}};
-      set_threads(bench_threads());
+      vtla::set_threads(bench_threads());
       fx->policy.train(false);
       fx->obs = fx->policy.example_observation(1, 0);
       if (const char* dir = std::getenv("VTLA_BENCH_CKPT")) {
@@ -112,7 +110,7 @@ double vit_flops(int64_t S, int64_t P, int64_t W, int64_t L, int64_t M, bool cls
 }
 
 void BM_Encoder(benchmark::State& state) {
-  set_threads(bench_threads());
+  vtla::set_threads(bench_threads());
   static std::shared_ptr<vtla::Encoder> enc = [] {
     vtla::ConfigNode block = vtla::parse_yaml(
         "type: encoder.vit\nflavour: clip\ninputs: [tactile/gripper]\nimage_size: 224\npatch_size: 16\n"
@@ -132,17 +130,21 @@ void BM_Encoder(benchmark::State& state) {
   count_threads(state);
 }
 
-void BM_Sgemm(benchmark::State& state) {
-  set_threads(bench_threads());
-  torch::Tensor a = torch::randn({197, 768}), b = torch::randn({768, 3072}), c = torch::empty({197, 3072});
+// torch::mm_out [MxK]x[KxN] into a kept output, GFLOPS over wall time.
+void run_sgemm(benchmark::State& state, int64_t M, int64_t K, int64_t N) {
+  vtla::set_threads(bench_threads());
+  torch::Tensor a = torch::randn({M, K}), b = torch::randn({K, N}), c = torch::empty({M, N});
   for (auto _ : state) {
     torch::mm_out(c, a, b);
     benchmark::DoNotOptimize(c.data_ptr<float>());
   }
-  state.counters["GFLOPS"] = benchmark::Counter(2.0 * 197 * 768 * 3072 * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["GFLOP"] = 2.0 * 197 * 768 * 3072 * 1e-9;  // per call
+  const double gflop = 2.0 * static_cast<double>(M * K * N) * 1e-9;
+  state.counters["GFLOPS"] = benchmark::Counter(gflop, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP"] = gflop;  // per call
   count_threads(state);
 }
+
+void BM_Sgemm(benchmark::State& state) { run_sgemm(state, 197, 768, 3072); }
 
 // Element-wise and reduction kernels at paper-scale shapes, the work LibTorch's own threads do
 // (GEMMs aside): 0 LayerNorm [512,1152] (SigLIP, 2 images), 1 RMSNorm [560,2048] (Gemma prefix),
@@ -150,7 +152,7 @@ void BM_Sgemm(benchmark::State& state) {
 // buffer: a fresh 37 MB output costs more in page faults than the GELU itself), 4 RoPE
 // [1,8,560,256] (prefix queries).
 void BM_Elementwise(benchmark::State& state) {
-  set_threads(bench_threads());
+  vtla::set_threads(bench_threads());
   static const char* kNames[] = {"layer_norm", "rms_norm", "softmax", "gelu_tanh", "rope"};
   const int64_t op = state.range(0);
   vtla::BuildOptions build;
@@ -181,17 +183,7 @@ void BM_Elementwise(benchmark::State& state) {
 
 // The FLOP limit's reference: a square SGEMM large enough to run at the BLAS's peak
 // (bench/paper_scale.sh divides analytic FLOPs by it).
-void BM_Sgemm2048(benchmark::State& state) {
-  set_threads(bench_threads());
-  torch::Tensor a = torch::randn({2048, 2048}), b = torch::randn({2048, 2048}), c = torch::empty({2048, 2048});
-  for (auto _ : state) {
-    torch::mm_out(c, a, b);
-    benchmark::DoNotOptimize(c.data_ptr<float>());
-  }
-  state.counters["GFLOPS"] = benchmark::Counter(2.0 * 2048 * 2048 * 2048 * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["GFLOP"] = 2.0 * 2048 * 2048 * 2048 * 1e-9;  // per call
-  count_threads(state);
-}
+void BM_Sgemm2048(benchmark::State& state) { run_sgemm(state, 2048, 2048, 2048); }
 
 }  // namespace
 
