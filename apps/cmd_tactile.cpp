@@ -1,4 +1,5 @@
-// vtla tactile render|layout: tactile images from per-taxel forces, and a layout's pads.
+// vtla tactile render|layout|stability: tactile images from per-taxel forces, a layout's pads, and
+// the steadiness of recorded pressure (cmd_tactile_stability.cpp).
 #include <iostream>
 #include <memory>
 
@@ -68,6 +69,7 @@ void add_tactile_command(CLI::App& app) {
     for (const auto& p : layout.pads)
       std::cout << "pad " << p.name << " taxels " << p.taxels() << " grid " << p.rows << "x" << p.cols << "\n";
   });
+  add_tactile_stability(*cmd);
 }
 
 }  // namespace vtla::cli

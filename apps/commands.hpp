@@ -18,6 +18,7 @@ void add_inspect_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
 void add_tactile_command(CLI::App& app);
+void add_tactile_stability(CLI::App& tactile);  // cmd_tactile_stability.cpp
 void add_act_command(CLI::App& app);
 void add_encode_command(CLI::App& app);
 void add_datagen_command(CLI::App& app);  // VTLA_WITH_SIM only

@@ -20,6 +20,10 @@ if(VTLA_WITH_SIM)
   vtla_add_bench(bench_tactile bench_tactile.cpp)
   target_link_libraries(bench_tactile PRIVATE vtla::vtla)
   target_compile_definitions(bench_tactile PRIVATE VTLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The tactile step against the physics step, geometric vs contact-point pressure, gripper and hand.
+  vtla_add_bench(bench_sim bench_sim.cpp)
+  target_link_libraries(bench_sim PRIVATE vtla::vtla)
+  target_compile_definitions(bench_sim PRIVATE VTLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # A manipulation task's cost: env steps/s without and with 96 px cameras, the pool's 1 vs 2 workers.
   vtla_add_bench(bench_tasks bench_tasks.cpp)
   target_link_libraries(bench_tasks PRIVATE vtla::vtla)

@@ -4,10 +4,11 @@
 
 namespace vtla::sim {
 
-TactileRig::TactileRig(const Scene& scene, const tactile::TactileLayout& layout, double sigma_in_pitch) {
+TactileRig::TactileRig(const Scene& scene, const tactile::TactileLayout& layout, double sigma_in_pitch,
+                       PressureModel model) {
   const mjModel* m = scene.model();
   for (const auto& p : layout.pads) {
-    TaxelGrid grid = TaxelGrid::from_pad(p, sigma_in_pitch);
+    TaxelGrid grid = TaxelGrid::from_pad(p, sigma_in_pitch, model);
     // URDF pad links become bodies; hand-written scenes may name the pad geom instead.
     if (mj_name2id(m, mjOBJ_BODY, p.name.c_str()) >= 0) {
       pads_.push_back(TaxelPad::on_body(scene, p.name, grid));

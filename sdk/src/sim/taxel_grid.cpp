@@ -1,6 +1,6 @@
-// Taxel grids and the Gaussian kernel that spreads a contact's point force over them. MuJoCo
-// reports a handful of contact points per touching pair; a real pad's elastomer spreads each over
-// neighbouring taxels. Weights are normalised, so the grid's total is the contact force exactly.
+// Taxel grids, the pressure models' names, and the Gaussian kernel that spreads a contact's point
+// force over the taxels (the ContactPoints model, and Geometry's fallback). Weights are
+// normalised, so the grid's total is the contact force exactly.
 #include <cmath>
 #include <limits>
 
@@ -9,12 +9,24 @@
 
 namespace vtla::sim {
 
-TaxelGrid TaxelGrid::from_pad(const tactile::PadGeometry& pad, double sigma_in_pitch) {
+const char* pressure_model_name(PressureModel model) {
+  return model == PressureModel::Geometry ? "geometry" : "contact_points";
+}
+
+PressureModel parse_pressure_model(const std::string& text) {
+  if (text == "geometry") return PressureModel::Geometry;
+  if (text == "contact_points") return PressureModel::ContactPoints;
+  throw Error("pressure model", "'" + text + "' is not one of geometry, contact_points");
+}
+
+TaxelGrid TaxelGrid::from_pad(const tactile::PadGeometry& pad, double sigma_in_pitch, PressureModel model) {
   TaxelGrid g;
   g.rows = pad.rows;
   g.cols = pad.cols;
   g.pitch = pad.pitch_mm * 1e-3;
   g.sigma = sigma_in_pitch * g.pitch;
+  g.layer = pad.layer_mm * 1e-3;
+  g.model = model;
   g.validate("pad '" + pad.name + "'");
   return g;
 }
@@ -24,6 +36,8 @@ void TaxelGrid::validate(const std::string& where) const {
     throw Error(where, "taxel grid must have rows, cols > 0 (got " + std::to_string(rows) + "x" + std::to_string(cols) + ")");
   if (!(pitch > 0.0) || !std::isfinite(pitch)) throw Error(where, "taxel pitch must be a positive number of metres");
   if (!(sigma >= 0.0) || !std::isfinite(sigma)) throw Error(where, "taxel kernel sigma must be >= 0 (0 = one pitch)");
+  if (!(layer > 0.0) || !std::isfinite(layer)) throw Error(where, "taxel skin layer must be a positive number of metres");
+  if (samples < 1 || samples > 16) throw Error(where, "taxel ray samples per side must be 1..16 (got " + std::to_string(samples) + ")");
 }
 
 std::array<double, 2> TaxelGrid::position(int taxel) const {

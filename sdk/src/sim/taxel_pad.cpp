@@ -1,8 +1,9 @@
 // Taxel sensing from MuJoCo contacts. For each active contact touching the pad, mj_contactForce
 // gives the force in the contact frame (normal first, pointing from geom1 to geom2, positive =
 // pushing the geoms apart): that is the force on geom2, and its negative the force on geom1. It is
-// turned to world coordinates with the contact frame, then into the pad frame, and spread over the
-// taxels. Reported: the force the other object exerts on the pad, fz = compression.
+// turned to world coordinates with the contact frame, then into the pad frame, and distributed over
+// the taxels by the grid's pressure model (skin_penetration.cpp for Geometry). Reported: the force
+// the other object exerts on the pad, fz = compression.
 #include <algorithm>
 
 #include "sim/scene_impl.hpp"
@@ -91,7 +92,43 @@ std::vector<PadContact> TaxelPad::contacts(const Scene& scene) const {
 
 std::vector<tactile::Force3> TaxelPad::forces(const Scene& scene) const {
   std::vector<tactile::Force3> taxels(grid_.taxels());
-  for (const auto& c : contacts(scene)) spread_force(grid_, c.x, c.y, c.force, taxels);
+  const std::vector<PadContact> all = contacts(scene);
+  if (grid_.model == PressureModel::ContactPoints) {
+    for (const auto& c : all) spread_force(grid_, c.x, c.y, c.force, taxels);
+    return taxels;
+  }
+  // Geometry: each touching body's total force (normal and shear), laid out over the taxels in
+  // proportion to its skin penetration (an elastic foundation with one stiffness per pad, which
+  // the scaling to the reported force cancels).
+  const mjModel* m = scene.model();
+  std::vector<int> bodies;
+  for (const auto& c : all) {
+    const int b = m->geom_bodyid[c.other_geom];
+    if (std::find(bodies.begin(), bodies.end(), b) == bodies.end()) bodies.push_back(b);
+  }
+  for (int b : bodies) {
+    tactile::Force3 total;
+    for (const auto& c : all) {
+      if (m->geom_bodyid[c.other_geom] != b) continue;
+      total.fx += c.force.fx;
+      total.fy += c.force.fy;
+      total.fz += c.force.fz;
+    }
+    const std::vector<double> depth = skin_penetration(scene, b);
+    double sum = 0.0;
+    for (double v : depth) sum += v;
+    if (!(sum > 0.0) || !std::isfinite(sum)) {  // touching only the rim: the reported points
+      for (const auto& c : all)
+        if (m->geom_bodyid[c.other_geom] == b) spread_force(grid_, c.x, c.y, c.force, taxels);
+      continue;
+    }
+    for (size_t t = 0; t < taxels.size(); ++t) {
+      const double k = depth[t] / sum;
+      taxels[t].fx += k * total.fx;
+      taxels[t].fy += k * total.fy;
+      taxels[t].fz += k * total.fz;
+    }
+  }
   return taxels;
 }
 

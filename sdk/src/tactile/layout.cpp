@@ -53,7 +53,7 @@ SensorSpec read_sensor(const ConfigNode& node) {
 
 PadGeometry read_pad(const ConfigNode& node, size_t index) {
   const std::string what = "pads[" + std::to_string(index) + "]";
-  check_keys(node, {"name", "grid", "pitch_mm", "at"}, what);
+  check_keys(node, {"name", "grid", "pitch_mm", "at", "layer_mm"}, what);
   PadGeometry p;
   p.name = node.at("name").as_string();
   if (p.name.empty() || p.name.find_first_of(", \t\"") != std::string::npos)
@@ -71,6 +71,9 @@ PadGeometry read_pad(const ConfigNode& node, size_t index) {
     throw Error(node.at("at").loc().str(), "pad '" + p.name + "': at [row, col] must be >= 0");
   p.row0 = static_cast<int>(at[0]);
   p.col0 = static_cast<int>(at[1]);
+  p.layer_mm = node.get_float("layer_mm", p.layer_mm);
+  if (!(p.layer_mm > 0) || p.layer_mm > 100)
+    throw Error(node.at("layer_mm").loc().str(), "pad '" + p.name + "': layer_mm must be in (0, 100]");
   return p;
 }
 

@@ -176,15 +176,20 @@ TEST(SimTaxels, RigQuantisesThroughTheSensorModel) {
   tactile::SensorModel sensor;  // Paxini: 0.1 N units, Fz uint8
   tactile::TactileFrame raw = rig.forces(s), q = rig.measure(s, sensor);
   ASSERT_EQ(q.pads.size(), 2u);
-  double fz = 0;
+  double fz = 0, raw_fz = 0;
+  int loaded = 0;
   for (size_t t = 0; t < q.pads[0].size(); ++t) {
     fz += q.pads[0][t].fz;
+    raw_fz += raw.pads[0][t].fz;
+    loaded += raw.pads[0][t].fz > 0;
     EXPECT_NEAR(q.pads[0][t].fz, raw.pads[0][t].fz, 0.05 + 1e-9);
     EXPECT_NEAR(std::round(q.pads[0][t].fz / 0.1) * 0.1, q.pads[0][t].fz, 1e-9);  // whole units
   }
-  // Taxels under half a unit (0.05 N) read zero, so the quantised total falls short of the weight.
-  EXPECT_GT(fz, 0.7 * 1.962);
-  EXPECT_LT(fz, 1.05 * 1.962);
+  // Each loaded taxel rounds to whole units (under half a unit, 0.05 N, reads zero): the quantised
+  // total is the weight within half a unit per loaded taxel.
+  EXPECT_NEAR(raw_fz, 1.962, 1e-3);
+  EXPECT_GT(loaded, 4);  // the box's 12 x 12 mm face covers several taxels
+  EXPECT_NEAR(fz, raw_fz, 0.05 * loaded + 1e-9);
   for (const auto& f : q.pads[1]) EXPECT_EQ(f.fz, 0.0);
   layout.pads[1].name = "missing";
   EXPECT_THROW(TactileRig(s, layout), Error);

@@ -49,6 +49,9 @@ TEST(TactileLayout, GripperFile) {
   EXPECT_EQ(L.total_taxels(), 108);
   EXPECT_EQ(L.sensor.fx_min, -12.8);
   EXPECT_EQ(L.sensor.fz_max, 25.5);
+  EXPECT_DOUBLE_EQ(L.pads[0].layer_mm, 0.5);  // the simulator's skin: the default
+  EXPECT_DOUBLE_EQ(layout_from_yaml("name: x\npads:\n  - {name: a, grid: [2, 2], pitch_mm: 3, at: [0, 0], layer_mm: 1.5}\n", "l.yaml")
+                       .pads[0].layer_mm, 1.5);
 }
 
 TEST(TactileLayout, PadsAreTheUrdfPadLinks) {
@@ -88,6 +91,8 @@ TEST(TactileLayout, ErrorsNameFileAndLine) {
   expect_error([] { layout_from_yaml("name: x\ncanvas: [1, 1]\npads:\n  - {name: a, grid: [2, 2], pitch_mm: 3, at: [0, 0]}\n", "c.yaml"); },
                {"c.yaml:2", "does not hold every pad"});
   expect_error([] { layout_from_yaml("name: x\npads: []\n", "e.yaml"); }, {"e.yaml:2", "non-empty"});
+  expect_error([] { layout_from_yaml("name: x\npads:\n  - {name: a, grid: [2, 2], pitch_mm: 3, at: [0, 0], layer_mm: 0}\n", "z.yaml"); },
+               {"z.yaml:3", "layer_mm"});
   expect_error([] { TactileLayout::load("/no/such/layout.yaml"); }, {"/no/such/layout.yaml"});
 }
 

@@ -281,6 +281,22 @@ class VTLA_API SceneBuilder {
 // The quaternion (w, x, y, z) turning by `angle` radians about `axis` (need not be unit length).
 VTLA_API Quat axis_angle(const Vec3& axis, double angle);
 
+// How a pad turns the contacts MuJoCo reports into per-taxel forces (docs/sim.md, "Taxel pressure").
+//   Geometry       (default) each taxel's pressure is proportional to how far the touching body's
+//                  surface enters the pad's compliant skin (`layer` thick) over that taxel, found by
+//                  rays from behind the taxel's area along the pad normal against that body's geoms
+//                  (an elastic foundation); the map is scaled so that the pad's total equals the contact
+//                  force mj_contactForce reports, normal and shear alike. A cylinder reads a line,
+//                  a face a patch, a sphere a disk, steady while the grasp is.
+//   ContactPoints  the earlier model: each reported contact point's force spread by a Gaussian
+//                  kernel. Totals are the same; the picture follows the few points MuJoCo reports,
+//                  which jump between the ends of a line or face contact from step to step.
+// Geometry falls back to ContactPoints for a body whose surface enters no taxel's skin (a contact
+// on the pad's rim), so the total is always the reported force.
+enum class PressureModel { Geometry, ContactPoints };
+VTLA_API const char* pressure_model_name(PressureModel model);  // "geometry" | "contact_points"
+VTLA_API PressureModel parse_pressure_model(const std::string& text);  // Error listing the choices
+
 // A rectangular taxel grid in a pad's frame, centred on the frame's origin in the x-y plane.
 // Taxel t sits at row r = t / cols, column c = t % cols (row-major, as tactile::TactileFrame), at
 //   x = (c - (cols - 1) / 2) * pitch,   y = (r - (rows - 1) / 2) * pitch
@@ -288,13 +304,18 @@ VTLA_API Quat axis_angle(const Vec3& axis, double angle);
 struct VTLA_API TaxelGrid {
   int rows = 0;
   int cols = 0;
-  double pitch = 0.0;  // metres between taxel centres
-  double sigma = 0.0;  // Gaussian kernel width in metres; 0 means one pitch
+  double pitch = 0.0;   // metres between taxel centres
+  double sigma = 0.0;   // Gaussian kernel width in metres (ContactPoints and the fallback); 0 = one pitch
+  double layer = 5e-4;  // compliant skin thickness in metres (Geometry)
+  PressureModel model = PressureModel::Geometry;
+  int samples = 3;      // Geometry: rays per taxel side (samples^2 per taxel, averaged over its area)
 
-  static TaxelGrid from_pad(const tactile::PadGeometry& pad, double sigma_in_pitch = 1.0);
+  // Rows, columns, pitch and skin thickness from the layout's pad.
+  static TaxelGrid from_pad(const tactile::PadGeometry& pad, double sigma_in_pitch = 1.0,
+                            PressureModel model = PressureModel::Geometry);
   int taxels() const noexcept { return rows * cols; }
   std::array<double, 2> position(int taxel) const;
-  void validate(const std::string& where) const;  // Error for an empty grid or non-positive pitch
+  void validate(const std::string& where) const;  // Error for an empty grid, non-positive pitch or layer
 };
 
 // Adds one point force at (x, y) in the pad frame to `taxels` (size rows*cols), spread by a
@@ -335,8 +356,12 @@ class VTLA_API TaxelPad {
   // Every active contact involving one of the pad's geoms (contacts between two pad geoms are
   // skipped: they are internal).
   std::vector<PadContact> contacts(const Scene& scene) const;
-  // Per-taxel forces (N, row-major): the contacts spread over the grid.
+  // Per-taxel forces (N, row-major): the contacts' forces distributed by the grid's pressure model.
   std::vector<tactile::Force3> forces(const Scene& scene) const;
+  // Geometry model, per taxel: how far [m] the surface of body `body` enters the compliant skin,
+  // averaged over the taxel's area (grid.samples^2 rays on a regular sub-grid; 0 where the surface
+  // stays outside). Exposed for tests and tools.
+  std::vector<double> skin_penetration(const Scene& scene, int body) const;
   // The sum of the contact forces (equals the sum over forces(), up to rounding).
   tactile::Force3 total(const Scene& scene) const;
 
@@ -351,11 +376,13 @@ class VTLA_API TaxelPad {
 };
 
 // Every pad of a tactile layout, found in a scene by the pad's name (a body of that name first,
-// else a geom), with grids from the layout. forces() gives a frame in the layout's pad order;
-// measure() passes it through the sensor model (Paxini-style quantisation, noise).
+// else a geom), with grids and skin thickness from the layout. forces() gives a frame in the
+// layout's pad order; measure() passes it through the sensor model (Paxini-style quantisation,
+// noise).
 class VTLA_API TactileRig {
  public:
-  TactileRig(const Scene& scene, const tactile::TactileLayout& layout, double sigma_in_pitch = 1.0);
+  TactileRig(const Scene& scene, const tactile::TactileLayout& layout, double sigma_in_pitch = 1.0,
+             PressureModel model = PressureModel::Geometry);
   const std::vector<TaxelPad>& pads() const noexcept { return pads_; }
   tactile::TactileFrame forces(const Scene& scene) const;
   tactile::TactileFrame measure(const Scene& scene, tactile::SensorModel& sensor) const;

@@ -98,6 +98,10 @@ struct VTLA_API PadGeometry {
   double pitch_mm = 0; // taxel spacing (documentation and the simulator's taxel positions)
   int row0 = 0;        // top-left taxel's position in the stitched canvas, in taxels
   int col0 = 0;
+  // Thickness of the pad's compliant skin in the simulator's pressure model (docs/sim.md,
+  // "Taxel pressure"): a taxel is pressed where the touching surface comes within this distance of
+  // the pad's face. 0.5 mm unless the layout's pad sets `layer_mm`.
+  double layer_mm = 0.5;
   int taxels() const noexcept { return rows * cols; }
 };
 

@@ -58,6 +58,9 @@ struct VTLA_API TaskConfig {
   ConfigNode effector;               // the end_effector block (end_effector.parallel_gripper)
   std::string urdf;                  // resolved path
   std::string layout;                // resolved tactile layout path
+  // How the simulated pads turn contacts into taxel forces: geometry (default) | contact_points
+  // (the earlier model, kept to reproduce data made with it; docs/sim.md, "Taxel pressure").
+  std::string tactile_model = "geometry";
   double control_hz = 30.0;
   int substeps = 20;                 // physics steps per control step
   int max_steps = 1500;

@@ -177,7 +177,7 @@ void ArmRig::load(const std::string& xml) {
   mount_body_ = scene_->body("robot_mount");
   for (int g = 0; g < m->ngeom; ++g)
     if (is_robot_body(m->geom_bodyid[g])) m->geom_friction[3 * g] = 0.3;
-  rig_ = std::make_unique<sim::TactileRig>(*scene_, layout_);
+  rig_ = std::make_unique<sim::TactileRig>(*scene_, layout_, 1.0, sim::parse_pressure_model(task_.tactile_model));
   // No multisampling for the cameras: on llvmpipe 4x MSAA (MuJoCo's default) doubles the cost of
   // a 96 px frame (bench_tasks: 160 -> 325 steps/s per core with both cameras), and a policy's
   // 64-96 px input gains nothing from smoothed edges. Read by mjr_makeContext (renderer set-up).

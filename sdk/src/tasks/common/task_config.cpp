@@ -63,6 +63,9 @@ TaskConfig TaskConfig::load(const std::string& path) {
   t.tactile_group = root.get_string("tactile_group", t.tactile_group);
   t.urdf = beside(path, root.at("robot").as_string());
   t.layout = beside(path, root.at("tactile_layout").as_string());
+  t.tactile_model = root.get_string("tactile_model", t.tactile_model);
+  if (t.tactile_model != "geometry" && t.tactile_model != "contact_points")
+    throw Error(root.at("tactile_model").loc().str(), "tactile_model '" + t.tactile_model + "' is not one of geometry, contact_points");
   t.effector = root.at("end_effector");
   if (const ConfigNode* u = t.effector.find("urdf")) {
     ConfigNode abs = parse_yaml(beside(path, u->as_string()), path);

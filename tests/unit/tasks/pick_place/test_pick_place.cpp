@@ -101,10 +101,16 @@ TEST(PickPlaceTask, DatagenDemosReadBack) {
   EXPECT_EQ(ep.tactile.at("gripper").shape, (std::vector<int64_t>{T, 108, 3}));
   EXPECT_EQ(ep.base_rgb.shape, (std::vector<int64_t>{T, 64, 64, 3}));
   EXPECT_EQ(ep.wrist_rgb.shape, (std::vector<int64_t>{T, 64, 64, 3}));
-  // The grasp shows in the tactile record: some step presses on both pads.
-  float peak = 0;
-  for (size_t i = 2; i < ep.tactile.at("gripper").data.size(); i += 3) peak = std::max(peak, ep.tactile.at("gripper").data[i]);
-  EXPECT_GT(peak, 0.1f);
+  // The grasp shows in the tactile record: some step presses on both pads (54 taxels each) with
+  // more than 1 N.
+  const std::vector<float>& f = ep.tactile.at("gripper").data;
+  double both = 0;
+  for (int64_t t = 0; t < T; ++t) {
+    double pad[2] = {0, 0};
+    for (int k = 0; k < 108; ++k) pad[k / 54] += f[static_cast<size_t>((t * 108 + k) * 3 + 2)];
+    both = std::max(both, std::min(pad[0], pad[1]));
+  }
+  EXPECT_GT(both, 1.0);
   std::filesystem::remove_all(dir);
 }
 
