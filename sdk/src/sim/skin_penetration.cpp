@@ -41,22 +41,29 @@ std::vector<double> TaxelPad::skin_penetration(const Scene& scene, int body) con
   const double hx = 0.5 * grid_.cols * grid_.pitch, hy = 0.5 * grid_.rows * grid_.pitch;
 
   // The body's collision geoms whose bounding sphere reaches the slab over the grid: a rough
-  // object's hundreds of bumps shrink to the few under the pad.
-  std::vector<int> near;
+  // object's hundreds of bumps shrink to the few under the pad. Each keeps its bounding circle in
+  // the pad plane, so a ray only tries the geoms it can hit.
+  struct Near {
+    int geom;
+    double x, y, r2;  // pad-frame centre and squared bounding radius (infinite: planes, hfields)
+  };
+  std::vector<Near> near;
   for (int g = 0; g < m->ngeom; ++g) {
     if (m->geom_bodyid[g] != body || (m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0)) continue;
     if (std::find(geoms_.begin(), geoms_.end(), g) != geoms_.end()) continue;
     const int type = m->geom_type[g];
-    if (type != mjGEOM_PLANE && type != mjGEOM_HFIELD) {
-      double c[3];
-      for (int j = 0; j < 3; ++j) {
-        c[j] = 0.0;
-        for (int k = 0; k < 3; ++k) c[j] += R[3 * k + j] * (d->geom_xpos[3 * g + k] - o[k]);  // R^T (p - o)
-      }
-      const double rb = m->geom_rbound[g];
-      if (std::abs(c[0]) > hx + rb || std::abs(c[1]) > hy + rb || c[2] < -back - rb || c[2] > layer + rb) continue;
+    if (type == mjGEOM_PLANE || type == mjGEOM_HFIELD) {
+      near.push_back({g, 0.0, 0.0, std::numeric_limits<double>::infinity()});
+      continue;
     }
-    near.push_back(g);
+    double c[3];
+    for (int j = 0; j < 3; ++j) {
+      c[j] = 0.0;
+      for (int k = 0; k < 3; ++k) c[j] += R[3 * k + j] * (d->geom_xpos[3 * g + k] - o[k]);  // R^T (p - o)
+    }
+    const double rb = m->geom_rbound[g];
+    if (std::abs(c[0]) > hx + rb || std::abs(c[1]) > hy + rb || c[2] < -back - rb || c[2] > layer + rb) continue;
+    near.push_back({g, c[0], c[1], rb * rb});
   }
   if (near.empty()) return out;
 
@@ -69,12 +76,13 @@ std::vector<double> TaxelPad::skin_penetration(const Scene& scene, int body) con
     double sum = 0.0;
     for (double oy : offs)
       for (double ox : offs) {
+        const double px = xy[0] + ox, py = xy[1] + oy;
         mjtNum start[3];
-        for (int k = 0; k < 3; ++k)
-          start[k] = o[k] + R[3 * k] * (xy[0] + ox) + R[3 * k + 1] * (xy[1] + oy) - normal[k] * back;
+        for (int k = 0; k < 3; ++k) start[k] = o[k] + R[3 * k] * px + R[3 * k + 1] * py - normal[k] * back;
         double hit = std::numeric_limits<double>::infinity();
-        for (int g : near) {
-          const double dist = ray_to_geom(m, d, g, start, normal);
+        for (const Near& g : near) {
+          if ((px - g.x) * (px - g.x) + (py - g.y) * (py - g.y) > g.r2) continue;  // the ray misses its bound
+          const double dist = ray_to_geom(m, d, g.geom, start, normal);
           if (dist >= 0.0) hit = std::min(hit, dist);
         }
         if (std::isfinite(hit)) sum += std::max(0.0, layer - (hit - back));

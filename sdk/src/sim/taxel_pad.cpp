@@ -5,6 +5,7 @@
 // the taxels by the grid's pressure model (skin_penetration.cpp for Geometry). Reported: the force
 // the other object exerts on the pad, fz = compression.
 #include <algorithm>
+#include <cmath>
 
 #include "sim/scene_impl.hpp"
 #include "vtla/core/error.hpp"
@@ -114,6 +115,8 @@ std::vector<tactile::Force3> TaxelPad::forces(const Scene& scene) const {
       total.fy += c.force.fy;
       total.fz += c.force.fz;
     }
+    if (!std::isfinite(total.fx) || !std::isfinite(total.fy) || !std::isfinite(total.fz))
+      throw Error(scene.source(), "pad '" + name_ + "': non-finite contact force (a diverged simulation?)");
     const std::vector<double> depth = skin_penetration(scene, b);
     double sum = 0.0;
     for (double v : depth) sum += v;
