@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "vtla/core/error.hpp"
+#include "vtla/data/chunk_frames.hpp"
 
 namespace vtla {
 
@@ -48,6 +49,7 @@ EpisodeDataset::EpisodeDataset(const std::string& path, EpisodeDatasetOptions op
     : path_(path), options_(std::move(options)) {
   if (options_.n_obs_steps < 1) throw Error(path, "n_obs_steps must be >= 1");
   if (options_.horizon < 1) throw Error(path, "horizon must be >= 1");
+  rebase_ = options_.effector && chunk_frame(*options_.effector) != ChunkFrame::Absolute;
   EpisodeReader reader(path);
   names_ = options_.demos.empty() ? reader.demos() : options_.demos;
   if (names_.empty()) throw Error(path, "no demos to load");
@@ -73,6 +75,7 @@ EpisodeDataset::EpisodeDataset(const std::string& path, EpisodeDatasetOptions op
         check(it->second.shape, a.shape, "obs/tactile/" + g);
       }
     }
+    if (rebase_) check_rebase(ep, name);
     const int64_t e = static_cast<int64_t>(episodes_.size());
     for (int64_t t = 0; t < ep.length(); ++t) index_.emplace_back(e, t);
     episodes_.push_back(std::move(ep));
@@ -118,7 +121,39 @@ EpisodeSample EpisodeDataset::get(size_t i) const {
     s.action_is_pad[static_cast<size_t>(k)] = src >= T ? 1 : 0;
   }
   s.actions = gather_rows(ep.actions, act_idx);
+  if (rebase_) rebase(ep, act_idx, s.actions);
   return s;
+}
+
+void EpisodeDataset::check_rebase(const Episode& ep, const std::string& name) const {
+  const EndEffector& eef = *options_.effector;
+  const std::string where = path_ + ":/data/" + name;
+  const int64_t q = eef.arm_chain().dof() + static_cast<int64_t>(eef.effector_joint_names().size());
+  if (ep.robot_q.empty())
+    throw Error(where, std::string("has no obs/robot_q: re-basing action chunks into the effector's '") +
+                           chunk_frame_name(chunk_frame(eef)) + "' frame needs the recorded joints (record the "
+                           "demonstrations again with `vtla datagen demos`)");
+  if (ep.robot_q.shape[1] != q)
+    throw Error(where + "/obs/robot_q", "has " + std::to_string(ep.robot_q.shape[1]) + " joints per step; the effector has " +
+                                           std::to_string(q));
+  if (ep.actions.shape[1] != eef.action_space().dim)
+    throw Error(where + "/actions", "has " + std::to_string(ep.actions.shape[1]) + " dims per step; the effector's actions have " +
+                                        std::to_string(eef.action_space().dim));
+}
+
+void EpisodeDataset::rebase(const Episode& ep, const std::vector<int64_t>& steps, FloatArray& actions) const {
+  const EndEffector& eef = *options_.effector;
+  const int64_t H = static_cast<int64_t>(steps.size()), A = actions.shape[1], Q = ep.robot_q.shape[1];
+  Eigen::MatrixXd recorded(H, A);
+  std::vector<RobotState> states;
+  states.reserve(steps.size());
+  for (int64_t k = 0; k < H; ++k) {
+    for (int64_t j = 0; j < A; ++j) recorded(k, j) = actions.data[static_cast<size_t>(k * A + j)];
+    states.push_back(robot_state_from_q(eef, ep.robot_q.row(steps[static_cast<size_t>(k)]), Q));
+  }
+  const Eigen::MatrixXd out = rebase_chunk(eef, recorded, states);
+  for (int64_t k = 0; k < H; ++k)
+    for (int64_t j = 0; j < A; ++j) actions.data[static_cast<size_t>(k * A + j)] = static_cast<float>(out(k, j));
 }
 
 EpisodeBatch EpisodeDataset::get_batch(const std::vector<size_t>& indices) const {
@@ -155,8 +190,17 @@ NormStats EpisodeDataset::compute_stats() const {
   for (const Episode& ep : episodes_)
     for (int64_t t = 0; t < ep.length(); ++t) {
       st.add(ep.state.row(t));
-      ac.add(ep.actions.row(t));
+      if (!rebase_) ac.add(ep.actions.row(t));
     }
+  if (rebase_)  // the non-padded steps of every chunk, as get() re-bases them (no images copied)
+    for (const Episode& ep : episodes_)
+      for (int64_t t = 0; t < ep.length(); ++t) {
+        std::vector<int64_t> steps;
+        for (int64_t k = t; k < std::min(ep.length(), t + options_.horizon); ++k) steps.push_back(k);
+        FloatArray chunk = gather_rows(ep.actions, steps);
+        rebase(ep, steps, chunk);
+        for (size_t k = 0; k < steps.size(); ++k) ac.add(chunk.row(static_cast<int64_t>(k)));
+      }
   NormStats s;
   s.state = st.finish();
   s.actions = ac.finish();

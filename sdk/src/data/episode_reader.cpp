@@ -111,6 +111,8 @@ Episode EpisodeReader::read(const std::string& demo, bool load_images) const {
   if (!obs.valid()) data::h5::fail(f, where + "/obs", "cannot open group");
   const std::string owhere = where + "/obs";
   ep.state.shape = data::h5::read_float(obs.get(), "state", ep.state.data, f, owhere);
+  if (data::h5::exists(obs.get(), "robot_q"))
+    ep.robot_q.shape = data::h5::read_float(obs.get(), "robot_q", ep.robot_q.data, f, owhere);
   if (load_images) {
     if (data::h5::exists(obs.get(), "base_rgb"))
       ep.base_rgb.shape = data::h5::read_u8(obs.get(), "base_rgb", ep.base_rgb.data, f, owhere);

@@ -26,6 +26,10 @@ void validate_episode(const Episode& ep, const std::string& what) {
   if (T < 1) throw Error(what, "an episode needs at least one time step");
   validate_array(ep.state, what + ": obs/state", 2);
   check_length(ep.state.shape, T, what, "obs/state");
+  if (!ep.robot_q.empty()) {
+    validate_array(ep.robot_q, what + ": obs/robot_q", 2);
+    check_length(ep.robot_q.shape, T, what, "obs/robot_q");
+  }
   check_image(ep.base_rgb, T, what, "obs/base_rgb");
   check_image(ep.wrist_rgb, T, what, "obs/wrist_rgb");
   for (const auto& [group, forces] : ep.tactile) {

@@ -65,6 +65,9 @@ std::string EpisodeWriter::append(const Episode& ep) {
     const std::string owhere = where + "/obs";
     data::h5::write_dataset(obs.get(), "state", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, ep.state.shape,
                             ep.state.data.data(), gz, f, owhere);
+    if (!ep.robot_q.empty())
+      data::h5::write_dataset(obs.get(), "robot_q", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, ep.robot_q.shape,
+                              ep.robot_q.data.data(), gz, f, owhere);
     if (!ep.base_rgb.empty())
       data::h5::write_dataset(obs.get(), "base_rgb", H5T_STD_U8LE, H5T_NATIVE_UINT8, ep.base_rgb.shape,
                               ep.base_rgb.data.data(), gz, f, owhere);

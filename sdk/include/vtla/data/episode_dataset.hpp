@@ -5,15 +5,18 @@
 //   - an observation history of n_obs_steps frames t-n_obs_steps+1 .. t; indices before the start
 //     of the episode repeat frame 0 and are flagged in obs_is_pad,
 //   - an action chunk of `horizon` steps t .. t+horizon-1; indices past the end repeat the last
-//     action and are flagged in action_is_pad (a loss should mask them out).
+//     action and are flagged in action_is_pad (a loss should mask them out). With an effector the
+//     chunk is re-based into its decoding frame (the padded steps then hold the last target).
 // The file is read once at construction and kept in memory (images too, unless load_images is
 // false); get()/get_batch() then copy out of memory and are safe to call from several threads.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "vtla/core/end_effector.hpp"
 #include "vtla/data/arrays.hpp"
 #include "vtla/data/episodes.hpp"
 #include "vtla/export.hpp"
@@ -26,6 +29,11 @@ struct VTLA_API EpisodeDatasetOptions {
   int64_t horizon = 16;         // >= 1
   bool load_images = true;
   std::vector<std::string> demos;  // restrict to these demos (e.g. a split); empty = all
+  // When set, every action chunk is re-based into the frame this effector decodes it in
+  // (chunk_frames.hpp: relative_to chunk_start / previous), from the recorded joints obs/robot_q,
+  // which every demo must then hold (an Error naming the demo otherwise). Unset: chunks are the
+  // recorded actions as they are (right for absolute actions only).
+  std::shared_ptr<const EndEffector> effector;
 };
 
 // One sample; leading axes are n_obs_steps (observations) or horizon (actions).
@@ -70,12 +78,18 @@ class VTLA_API EpisodeDataset {
   EpisodeSample get(size_t i) const;
   EpisodeBatch get_batch(const std::vector<size_t>& indices) const;  // an Error when empty
 
-  // Statistics of state and actions over every time step of the loaded episodes.
+  // Statistics of state over every time step of the loaded episodes, and of the actions a policy
+  // is trained on: the recorded actions, or, with an effector, every non-padded step of every
+  // re-based chunk (a chunk_start step k holds k steps of motion, so its range is wider).
   NormStats compute_stats() const;
 
  private:
+  void check_rebase(const Episode& ep, const std::string& name) const;
+  void rebase(const Episode& ep, const std::vector<int64_t>& steps, FloatArray& actions) const;
+
   std::string path_;
   EpisodeDatasetOptions options_;
+  bool rebase_ = false;
   std::vector<std::string> names_;
   std::vector<Episode> episodes_;
   std::vector<std::pair<int64_t, int64_t>> index_;

@@ -8,6 +8,8 @@
 //   /data/demo_N/obs/wrist_rgb [T, H, W, 3] u8    (optional)
 //   /data/demo_N/obs/tactile/<group> [T, n_taxels, 3] f32, raw forces in N (optional, any number)
 //   /data/demo_N/obs/state     [T, S]  f32
+//   /data/demo_N/obs/robot_q   [T, Q]  f32, the measured joints: arm, then effector (optional;
+//                                     re-basing action chunks needs it, chunk_frames.hpp)
 //   demo attrs: prompt, task, object (str), success (int), fps (f64), num_samples (int64 = T)
 //
 // EpisodeWriter writes a whole file atomically (a temp file in the same directory, fsync, rename on
@@ -42,6 +44,7 @@ struct VTLA_API Episode {
   ByteArray wrist_rgb;                        // [T, H, W, 3] or empty
   std::map<std::string, FloatArray> tactile;  // group -> [T, n_taxels, 3]
   FloatArray state;                           // [T, S]
+  FloatArray robot_q;                         // [T, Q] arm joints then effector joints, or empty
   FloatArray actions;                         // [T, A]
   EpisodeAttrs attrs;
 

@@ -9,8 +9,10 @@ namespace vtla::tasks {
 
 namespace {
 
-// Appends one observation/action pair to the episode's flat buffers.
-void record_step(Episode& ep, const std::string& group, const TaskObservation& o, const Eigen::VectorXd& action) {
+// Appends one observation/action pair (and the measured joints: re-basing chunks needs them) to
+// the episode's flat buffers.
+void record_step(Episode& ep, const std::string& group, const TaskObservation& o, const RobotState& q,
+                 const Eigen::VectorXd& action) {
   if (!o.base_rgb.empty()) {
     ep.base_rgb.data.insert(ep.base_rgb.data.end(), o.base_rgb.begin(), o.base_rgb.end());
     ep.wrist_rgb.data.insert(ep.wrist_rgb.data.end(), o.wrist_rgb.begin(), o.wrist_rgb.end());
@@ -23,6 +25,8 @@ void record_step(Episode& ep, const std::string& group, const TaskObservation& o
       t.data.push_back(static_cast<float>(f.fz));
     }
   for (Eigen::Index i = 0; i < o.state.size(); ++i) ep.state.data.push_back(static_cast<float>(o.state[i]));
+  for (Eigen::Index i = 0; i < q.arm_q.size(); ++i) ep.robot_q.data.push_back(static_cast<float>(q.arm_q[i]));
+  for (Eigen::Index i = 0; i < q.effector_q.size(); ++i) ep.robot_q.data.push_back(static_cast<float>(q.effector_q[i]));
   for (Eigen::Index i = 0; i < action.size(); ++i) ep.actions.data.push_back(static_cast<float>(action[i]));
 }
 
@@ -37,13 +41,15 @@ eval::EpisodeMetrics run_episode(TaskEnv& env, Controller& controller, const std
   env.reset(object, seed, cell);
   controller.reset(env, seed);
   const std::string& group = env.task().tactile_group;
-  int64_t taxels = 0, sdim = 0, adim = 0, w = 0, h = 0;
+  int64_t taxels = 0, sdim = 0, qdim = 0, adim = 0, w = 0, h = 0;
   while (!env.done()) {
     const ControlStep s = controller.act(env);
     const Eigen::VectorXd& a = s.action;
     if (record) {
       const TaskObservation o = env.observe();
-      record_step(*record, group, o, a);
+      const RobotState q = env.robot_state();
+      record_step(*record, group, o, q, a);
+      qdim = q.arm_q.size() + q.effector_q.size();
       taxels = 0;
       for (const auto& pad : o.tactile.pads) taxels += static_cast<int64_t>(pad.size());
       sdim = o.state.size();
@@ -69,6 +75,7 @@ eval::EpisodeMetrics run_episode(TaskEnv& env, Controller& controller, const std
     const int64_t T = static_cast<int64_t>(record->actions.data.size()) / std::max<int64_t>(adim, 1);
     record->actions.shape = {T, adim};
     record->state.shape = {T, sdim};
+    record->robot_q.shape = {T, qdim};
     record->tactile[group].shape = {T, taxels, 3};
     if (!record->base_rgb.data.empty()) {
       record->base_rgb.shape = {T, h, w, 3};
