@@ -25,6 +25,7 @@ Episode make_episode(int64_t T, std::mt19937& rng, bool images = true) {
   ep.tactile["left"] = test::random_floats({T, 6, 3}, rng);
   ep.tactile["right"] = test::random_floats({T, 6, 3}, rng);
   ep.state = test::random_floats({T, 7}, rng);
+  if (images) ep.robot_q = test::random_floats({T, 8}, rng);  // optional: the image-less demo has none
   ep.actions = test::random_floats({T, 10}, rng);
   ep.attrs.prompt = "pick up the metal cup";
   ep.attrs.task = "pick_place";
@@ -72,6 +73,8 @@ TEST_F(EpisodeFile, RoundTripIsBitExact) {
       EXPECT_EQ(r.length(demo), eps[i].length());
       expect_same(got.actions, eps[i].actions);
       expect_same(got.state, eps[i].state);
+      expect_same(got.robot_q, eps[i].robot_q);
+      EXPECT_EQ(got.robot_q.empty(), i == 2);
       expect_same(got.base_rgb, eps[i].base_rgb);
       expect_same(got.wrist_rgb, eps[i].wrist_rgb);
       ASSERT_EQ(got.tactile.size(), 2u);
@@ -114,6 +117,14 @@ TEST_F(EpisodeFile, InvalidEpisodeIsRejectedBeforeWriting) {
   Episode bad_img = make_episode(3, rng);
   bad_img.base_rgb = test::random_bytes({3, 4, 5, 4}, rng);
   EXPECT_THROW(w.append(bad_img), Error);
+  Episode bad_q = make_episode(3, rng);
+  bad_q.robot_q = test::random_floats({2, 8}, rng);
+  try {
+    w.append(bad_q);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("obs/robot_q"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(w.append(make_episode(2, rng)), "demo_0");  // still usable
   w.finish();
   EXPECT_EQ(EpisodeReader(path("x.hdf5")).demos().size(), 1u);
