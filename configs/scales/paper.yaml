@@ -126,3 +126,36 @@ presets:
     global_cond_dim: 202
   dp_observation:
     preset: gripper_observation
+  # --- training recipes (docs/training.md) --------------------------------------------------
+  # The paper's appendix: the pi0 family fine-tuned with openpi's recipe (AdamW b1 0.9, b2 0.95,
+  # eps 1e-8, wd 1e-10 on every parameter; global-norm clip 1.0; warmup 1K from peak / 1001 to
+  # 2.5e-5, cosine to 2.5e-6 at 30K; batch 32; EMA 0.99; crop 95% + rotation +-5 deg on non-wrist
+  # cameras, colour jitter on all). Diffusion Policy from scratch (AdamW 1e-4, betas 0.95 / 0.999,
+  # wd 1e-6, 500 warmup steps, cosine; EMA with its power-0.75 warmup to 0.9999; 200K steps,
+  # batch 32, 2 observation steps; random crop only, no clipping).
+  train_pi0:
+    steps: 30000
+    batch: 32
+    n_obs_steps: 1
+    optimizer: {type: adamw, betas: [0.9, 0.95], eps: 1.0e-8, weight_decay: 1.0e-10}
+    schedule: {type: cosine, peak_lr: 2.5e-5, warmup_steps: 1000, decay_steps: 30000, final_lr: 2.5e-6}
+    clip_grad_norm: 1.0
+    ema: {decay: 0.99}
+    augment: {crop_scale: 0.95, rotate_deg: 5, brightness: 0.3, contrast: 0.4, saturation: 0.5, wrist_cameras: [images/wrist]}
+    validation: {fraction: 0.1, every: 1000, batches: 16}
+    checkpoint: {every: 1000, keep: 3}
+    log_every: 100
+    loader: {workers: 4, prefetch: 8}
+  train_dp:
+    steps: 200000
+    batch: 32
+    n_obs_steps: 2
+    optimizer: {type: adamw, betas: [0.95, 0.999], eps: 1.0e-8, weight_decay: 1.0e-6}
+    schedule: {type: cosine, peak_lr: 1.0e-4, warmup_steps: 500, decay_steps: 200000, final_lr: 0.0}
+    clip_grad_norm: 0.0
+    ema: {decay: 0.9999, power: 0.75}
+    augment: {crop_scale: 0.95, rotate_deg: 0, brightness: 0, contrast: 0, saturation: 0}
+    validation: {fraction: 0.1, every: 5000, batches: 16}
+    checkpoint: {every: 5000, keep: 3}
+    log_every: 100
+    loader: {workers: 4, prefetch: 8}

@@ -143,3 +143,34 @@ presets:
     tactile:
       - {key: tactile/gripper, layout: ../sensors/paxini_gripper.yaml, size: 64, mode: fixed}
     prompt: pick up the short can and move it to the plate
+  # --- training recipes (docs/training.md; variants name them under `train:`) --------------
+  # What trains on this machine's 2 cores: the tiny models start from random or self-produced
+  # encoders, not from a web-scale checkpoint, so they take a from-scratch rate (10x the paper's
+  # fine-tuning peak for pi0) and a short run. Starting points for the first training runs; the
+  # results pages say what was measured with them.
+  train_pi0:
+    steps: 3000
+    batch: 32
+    n_obs_steps: 1
+    optimizer: {type: adamw, betas: [0.9, 0.95], eps: 1.0e-8, weight_decay: 1.0e-10}
+    schedule: {type: cosine, peak_lr: 2.5e-4, warmup_steps: 100, decay_steps: 3000, final_lr: 2.5e-5}
+    clip_grad_norm: 1.0
+    ema: {decay: 0.99}
+    augment: {crop_scale: 0.95, rotate_deg: 5, brightness: 0.3, contrast: 0.4, saturation: 0.5, wrist_cameras: [images/wrist]}
+    validation: {fraction: 0.1, every: 250, batches: 4}
+    checkpoint: {every: 500, keep: 3}
+    log_every: 25
+    loader: {workers: 1, prefetch: 4}
+  train_dp:
+    steps: 3000
+    batch: 32
+    n_obs_steps: 2
+    optimizer: {type: adamw, betas: [0.95, 0.999], eps: 1.0e-8, weight_decay: 1.0e-6}
+    schedule: {type: cosine, peak_lr: 1.0e-4, warmup_steps: 100, decay_steps: 3000, final_lr: 0.0}
+    clip_grad_norm: 0.0
+    ema: {decay: 0.9999, power: 0.75}
+    augment: {crop_scale: 0.95, rotate_deg: 0, brightness: 0, contrast: 0, saturation: 0}
+    validation: {fraction: 0.1, every: 250, batches: 4}
+    checkpoint: {every: 500, keep: 3}
+    log_every: 25
+    loader: {workers: 1, prefetch: 4}

@@ -17,3 +17,5 @@ policy:
     relative_to: chunk_start
     workspace_min: [0.1, -0.5, 0.02]
     workspace_max: [0.8, 0.5, 0.6]
+# How the family trains: the scale's Diffusion Policy recipe (docs/training.md).
+train: {preset: train_dp}

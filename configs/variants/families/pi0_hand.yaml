@@ -15,3 +15,5 @@ policy:
     relative_to: chunk_start
     workspace_min: [0.1, -0.5, 0.02]
     workspace_max: [0.8, 0.5, 0.6]
+# How the family trains: the scale's pi0 recipe (docs/training.md).
+train: {preset: train_pi0}

@@ -25,6 +25,7 @@ constexpr VtlaParamSpec kTopLevel[] = {
     Param("scale", "choice").choices("tiny|paper|custom").def("custom").doc("which scale file this variant sits on"),
     Param("runtime", "map").def("{}").doc("device, dtype, threads, seed"),
     Param("policy", "map").required().doc("the composition: encoders, fusion, action_head, end_effector"),
+    Param("train", "map").def("{}").doc("the training recipe: optimizer, schedule, clipping, EMA, augmentation, validation, checkpoints (docs/training.md)"),
 };
 
 constexpr VtlaParamSpec kRuntime[] = {

@@ -370,6 +370,14 @@ std::vector<torch::Tensor> Policy::parameters(bool trainable_only) const {
   return out;
 }
 
+std::vector<std::pair<std::string, torch::Tensor>> Policy::named_parameters(bool trainable_only) const {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  for (const auto& [prefix, m] : impl_->modules())
+    for (const auto& p : m->named_parameters(true))
+      if (!trainable_only || p.value().requires_grad()) out.emplace_back(prefix + p.key(), p.value());
+  return out;
+}
+
 void Policy::train(bool on) {
   for (const auto& [prefix, m] : impl_->modules()) m->train(on);
 }

@@ -48,10 +48,11 @@ ConfigNode expand_presets(const ConfigNode& config) {
   ConfigNode empty = ConfigNode::map();
   ConfigNode out = config;
   out.erase("presets");
-  if (const ConfigNode* policy = config.find("policy")) {
-    std::vector<std::string> stack;
-    out.set("policy", expand(*policy, presets ? *presets : empty, stack), config.key_loc("policy"));
-  }
+  for (const char* block : {"policy", "train"})  // the composition and the training recipe
+    if (const ConfigNode* b = config.find(block)) {
+      std::vector<std::string> stack;
+      out.set(block, expand(*b, presets ? *presets : empty, stack), config.key_loc(block));
+    }
   return out;
 }
 

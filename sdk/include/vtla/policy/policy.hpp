@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <torch/types.h>
@@ -126,6 +127,8 @@ class VTLA_API Policy {
   TensorMap state_dict() const;
   void load_state_dict(const TensorMap& tensors, bool strict = true);
   std::vector<torch::Tensor> parameters(bool trainable_only = true) const;
+  // The same with their state-dict names ("encoders.0.blocks.0.attn.q.weight"), in that order.
+  std::vector<std::pair<std::string, torch::Tensor>> named_parameters(bool trainable_only = true) const;
   void train(bool on = true);
 
   struct Impl;
