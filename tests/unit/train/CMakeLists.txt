@@ -1,6 +1,7 @@
 # Training: the recipe (`train:` blocks, the scales' presets, their errors), the learning-rate
 # schedule against openpi's / optax's warmup-cosine formula, parameter groups and frozen prefixes
-# on a tiny policy, an AdamW step against its written-out update, clipping and the weight EMA.
-vtla_add_test(test_train SOURCES test_recipe.cpp test_optimizer.cpp LINK vtla::vtla)
+# on a tiny policy, an AdamW step against its written-out update, clipping and the weight EMA; the
+# split by episode, the batch sampler (resume, rank slices) and camera augmentation.
+vtla_add_test(test_train SOURCES test_recipe.cpp test_optimizer.cpp test_data_pipeline.cpp LINK vtla::vtla)
 add_dependencies(test_train vtla_plugin_parallel_gripper vtla_plugin_vit vtla_plugin_text vtla_plugin_prefix_transformer
   vtla_plugin_flow_matching)

@@ -1,0 +1,60 @@
+// Per-(seed, epoch) permutations cut into batches (batch_sampler.hpp).
+#include "vtla/train/batch_sampler.hpp"
+
+#include <numeric>
+#include <random>
+#include <string>
+
+#include "vtla/core/error.hpp"
+
+namespace vtla::train {
+
+BatchSampler::BatchSampler(size_t samples, int64_t batch, uint64_t seed) : samples_(samples), batch_(batch), seed_(seed) {
+  if (batch < 1) throw Error("batch sampler", "batch must be >= 1");
+  if (samples < static_cast<size_t>(batch))
+    throw Error("batch sampler", "the training data has " + std::to_string(samples) + " samples, fewer than one batch of " +
+                                     std::to_string(batch));
+  shuffle();
+}
+
+int64_t BatchSampler::batches_per_epoch() const noexcept { return static_cast<int64_t>(samples_) / batch_; }
+
+void BatchSampler::shuffle() {
+  order_.resize(samples_);
+  std::iota(order_.begin(), order_.end(), size_t{0});
+  // splitmix64 of (seed, epoch): an epoch's order depends on nothing else.
+  uint64_t z = seed_ + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(pos_.epoch + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  std::mt19937_64 rng(z ^ (z >> 31));
+  for (size_t i = samples_ - 1; i > 0; --i) std::swap(order_[i], order_[std::uniform_int_distribution<size_t>(0, i)(rng)]);
+}
+
+std::vector<size_t> BatchSampler::next() {
+  if (pos_.batch >= batches_per_epoch()) {
+    ++pos_.epoch;
+    pos_.batch = 0;
+    shuffle();
+  }
+  const size_t start = static_cast<size_t>(pos_.batch * batch_);
+  ++pos_.batch;
+  return {order_.begin() + static_cast<std::ptrdiff_t>(start), order_.begin() + static_cast<std::ptrdiff_t>(start + batch_)};
+}
+
+void BatchSampler::seek(Position p) {
+  if (p.epoch < 0 || p.batch < 0 || p.batch > batches_per_epoch())
+    throw Error("batch sampler", "cannot resume at epoch " + std::to_string(p.epoch) + ", batch " + std::to_string(p.batch) +
+                                     " (an epoch has " + std::to_string(batches_per_epoch()) + " batches: different data?)");
+  pos_ = p;
+  shuffle();
+}
+
+std::vector<size_t> BatchSampler::slice(const std::vector<size_t>& batch, int rank, int world) {
+  if (world < 1 || rank < 0 || rank >= world)
+    throw Error("batch sampler", "rank " + std::to_string(rank) + " of world " + std::to_string(world));
+  const size_t n = batch.size(), w = static_cast<size_t>(world), r = static_cast<size_t>(rank);
+  const size_t begin = r * n / w, end = (r + 1) * n / w;
+  return {batch.begin() + static_cast<std::ptrdiff_t>(begin), batch.begin() + static_cast<std::ptrdiff_t>(end)};
+}
+
+}  // namespace vtla::train
