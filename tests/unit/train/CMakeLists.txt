@@ -5,3 +5,10 @@
 vtla_add_test(test_train SOURCES test_recipe.cpp test_optimizer.cpp test_data_pipeline.cpp LINK vtla::vtla)
 add_dependencies(test_train vtla_plugin_parallel_gripper vtla_plugin_vit vtla_plugin_text vtla_plugin_prefix_transformer
   vtla_plugin_flow_matching)
+# The trainer end to end on `vtla datagen demos` output (rendered cameras: simulator builds only):
+# exact resume, checkpoints as policies, bad input.
+if(VTLA_WITH_SIM)
+  vtla_add_test(test_trainer SOURCES test_trainer.cpp LINK vtla::vtla)
+  add_dependencies(test_trainer vtla_cli vtla_plugin_parallel_gripper vtla_plugin_dexterous_hand vtla_plugin_vit
+    vtla_plugin_text vtla_plugin_prefix_transformer vtla_plugin_flow_matching)
+endif()

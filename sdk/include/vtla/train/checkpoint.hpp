@@ -1,0 +1,34 @@
+#pragma once
+// Training checkpoints (docs/training.md, "Checkpoints"). RUN_DIR/checkpoints/<step>/ is a policy
+// directory Policy::load and `vtla rollout --policy` accept (config.yaml, weights.safetensors:
+// the EMA weights when the recipe keeps an EMA, norm_stats.safetensors, assets/), plus what
+// resuming needs: raw_weights.safetensors (the weights the optimiser updates), optimizer.pt
+// (LibTorch's archive of the optimiser state) and trainer_state.yaml (the step; batch order and
+// random draws are functions of the step and the seed). It is written into a temp directory
+// beside it and renamed into place, so a crash leaves either the whole checkpoint or none; `last`
+// is a symlink to the newest, replaced atomically; only the newest `keep` are kept.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <torch/optim/optimizer.h>
+
+#include "vtla/export.hpp"
+#include "vtla/policy/policy.hpp"
+#include "vtla/train/ema.hpp"
+
+namespace vtla::train {
+
+// Writes checkpoint `step` of `policy` (its raw weights stay in place; `ema` may be null).
+VTLA_API std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& policy, const Ema* ema,
+                                      torch::optim::Optimizer& optimizer, int64_t keep);
+
+// The newest complete checkpoint directory of a run (via `last`, else the highest complete step
+// directory), or nullopt when there is none.
+VTLA_API std::optional<std::string> latest_checkpoint(const std::string& run_dir);
+
+// Restores raw weights, EMA averages and optimiser state from a checkpoint; returns its step.
+// Errors name the file.
+VTLA_API int64_t read_checkpoint(const std::string& dir, Policy& policy, Ema* ema, torch::optim::Optimizer& optimizer);
+
+}  // namespace vtla::train

@@ -1,0 +1,36 @@
+#pragma once
+// A training batch as the Policy reads it (docs/training.md, "Data"): the episode dataset's
+// stacked samples turned into an Observation (cameras [B,H,W,3] uint8, tactile groups [B,n,3]
+// newtons, state [B,S], prompts) and the action chunks [B,H,A], cameras augmented by the recipe
+// with a per-batch seed. Only the keys the policy reads are taken; a key the data lacks, or one
+// whose per-step shape differs from what the policy expects, is an Error naming both.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <torch/types.h>
+
+#include "vtla/core/types.hpp"
+#include "vtla/data/episode_dataset.hpp"
+#include "vtla/export.hpp"
+#include "vtla/policy/policy.hpp"
+#include "vtla/train/recipe.hpp"
+
+namespace vtla::train {
+
+struct VTLA_API TrainBatch {
+  Observation obs;
+  torch::Tensor actions;  // [B, H, A] float32, in the effector's decoding frame
+  int64_t size = 0;
+};
+
+// `augment` null: no augmentation (validation). Single-step observations only (n_obs_steps 1).
+VTLA_API TrainBatch make_train_batch(const EpisodeBatch& batch, const std::vector<ObservationKey>& keys,
+                                     const AugmentSpec* augment, uint64_t seed);
+
+// Checks, before any training, that `dataset` (file `path`) feeds every key the policy reads with
+// the shape it expects, and that its actions are A wide. Errors name the file, key and shapes.
+VTLA_API void check_dataset_fits(const EpisodeDataset& dataset, const std::string& path,
+                                 const std::vector<ObservationKey>& keys, int64_t action_dim);
+
+}  // namespace vtla::train

@@ -1,0 +1,162 @@
+// Atomic training checkpoints, `last`, pruning and resume (checkpoint.hpp).
+#include "vtla/train/checkpoint.hpp"
+
+#include <torch/serialize.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "vtla/core/error.hpp"
+#include "vtla/core/tensor_io.hpp"
+#include "vtla/eval/metrics.hpp"
+
+namespace fs = std::filesystem;
+
+namespace vtla::train {
+
+namespace {
+
+bool is_step_name(const std::string& s) { return !s.empty() && std::all_of(s.begin(), s.end(), ::isdigit); }
+
+bool complete(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / "trainer_state.yaml", ec) && fs::is_regular_file(dir / "weights.safetensors", ec) &&
+         fs::is_regular_file(dir / "raw_weights.safetensors", ec) && fs::is_regular_file(dir / "optimizer.pt", ec);
+}
+
+void fsync_dir(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+}
+
+// The policy's state dict with its trainable weights replaced by the EMA's averages.
+TensorMap ema_state(const Policy& policy, const Ema& ema) {
+  TensorMap s = policy.state_dict();
+  for (const auto& [name, t] : ema.shadows()) s[name] = t;
+  return s;
+}
+
+}  // namespace
+
+std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& policy, const Ema* ema,
+                             torch::optim::Optimizer& optimizer, int64_t keep) {
+  const fs::path root = fs::path(run_dir) / "checkpoints";
+  const fs::path final_dir = root / std::to_string(step);
+  const fs::path tmp = root / (".tmp-" + std::to_string(step) + "-" + std::to_string(::getpid()));
+  std::error_code ec;
+  try {
+    fs::create_directories(root);
+    fs::remove_all(tmp, ec);
+    if (ema) {
+      // The saved policy is the EMA: swap the averages in for the save, then the raw weights back.
+      const TensorMap raw = policy.state_dict();
+      TensorMap raw_copy;
+      {
+        torch::NoGradGuard no_grad;
+        for (const auto& [k, v] : raw) raw_copy[k] = v.detach().clone();
+      }
+      policy.load_state_dict(ema_state(policy, *ema), true);
+      try {
+        policy.save(tmp.string());
+      } catch (...) {
+        policy.load_state_dict(raw_copy, true);
+        throw;
+      }
+      policy.load_state_dict(raw_copy, true);
+    } else {
+      policy.save(tmp.string());
+    }
+    save_tensors((tmp / "raw_weights.safetensors").string(), policy.state_dict(), {{"format", "vtla-train-raw"}, {"step", std::to_string(step)}});
+    {
+      torch::serialize::OutputArchive archive;
+      optimizer.save(archive);
+      archive.save_to((tmp / "optimizer.pt").string());
+    }
+    eval::write_text_atomic((tmp / "trainer_state.yaml").string(),
+                            "# Written by vtla train: resume continues after this step.\nstep: " + std::to_string(step) + "\n");
+    fsync_dir(tmp);
+    if (fs::exists(final_dir)) fs::remove_all(final_dir);
+    fs::rename(tmp, final_dir);
+    fsync_dir(root);
+    // `last` -> <step>, replaced atomically (a new link renamed over the old).
+    const fs::path link_tmp = root / (".last-" + std::to_string(::getpid()));
+    fs::remove(link_tmp, ec);
+    fs::create_directory_symlink(std::to_string(step), link_tmp);
+    fs::rename(link_tmp, root / "last");
+    fsync_dir(root);
+  } catch (const fs::filesystem_error& e) {
+    fs::remove_all(tmp, ec);
+    throw Error("writing checkpoint " + final_dir.string(), e.what());
+  } catch (const Error& e) {
+    fs::remove_all(tmp, ec);
+    throw e.with_context("writing checkpoint " + final_dir.string());
+  } catch (const c10::Error& e) {
+    fs::remove_all(tmp, ec);
+    throw Error("writing checkpoint " + final_dir.string(), e.what_without_backtrace());
+  }
+  // Keep the newest `keep` complete step directories.
+  std::vector<int64_t> steps;
+  for (const auto& entry : fs::directory_iterator(root, ec)) {
+    const std::string n = entry.path().filename().string();
+    if (is_step_name(n) && entry.is_directory()) steps.push_back(std::stoll(n));
+  }
+  std::sort(steps.rbegin(), steps.rend());
+  for (size_t i = static_cast<size_t>(std::max<int64_t>(keep, 1)); i < steps.size(); ++i)
+    fs::remove_all(root / std::to_string(steps[i]), ec);
+  return final_dir.string();
+}
+
+std::optional<std::string> latest_checkpoint(const std::string& run_dir) {
+  const fs::path root = fs::path(run_dir) / "checkpoints";
+  std::error_code ec;
+  const fs::path last = root / "last";
+  if (fs::is_symlink(last, ec)) {
+    const fs::path target = root / fs::read_symlink(last, ec);
+    if (!ec && complete(target)) return target.string();
+  }
+  std::vector<int64_t> steps;
+  for (const auto& entry : fs::directory_iterator(root, ec)) {
+    const std::string n = entry.path().filename().string();
+    if (is_step_name(n) && complete(entry.path())) steps.push_back(std::stoll(n));
+  }
+  if (steps.empty()) return std::nullopt;
+  return (root / std::to_string(*std::max_element(steps.begin(), steps.end()))).string();
+}
+
+int64_t read_checkpoint(const std::string& dir, Policy& policy, Ema* ema, torch::optim::Optimizer& optimizer) {
+  const fs::path d(dir);
+  if (!complete(d)) throw Error(dir, "not a complete training checkpoint (needs trainer_state.yaml, weights.safetensors, "
+                                     "raw_weights.safetensors, optimizer.pt)");
+  const ConfigNode state = load_config((d / "trainer_state.yaml").string());
+  const int64_t step = state.at("step").as_int();
+  const std::string raw = (d / "raw_weights.safetensors").string();
+  try {
+    policy.load_state_dict(load_tensors(raw), true);
+  } catch (const Error& e) {
+    throw e.with_context(raw);
+  }
+  if (ema) {
+    const std::string w = (d / "weights.safetensors").string();
+    try {
+      ema->load(load_tensors(w));
+    } catch (const Error& e) {
+      throw e.with_context(w);
+    }
+  }
+  const std::string opt = (d / "optimizer.pt").string();
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(opt);
+    optimizer.load(archive);
+  } catch (const c10::Error& e) {
+    throw Error(opt, std::string("cannot restore the optimiser state: ") + e.what_without_backtrace());
+  }
+  return step;
+}
+
+}  // namespace vtla::train

@@ -1,0 +1,117 @@
+// EpisodeBatch -> Observation + action chunks, with camera augmentation (train_batch.hpp).
+#include "vtla/train/train_batch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "vtla/core/error.hpp"
+#include "vtla/train/augment.hpp"
+
+namespace vtla::train {
+
+namespace {
+
+// The dataset array a policy key reads ("images/base" -> base_rgb, ...): one of the two set, or
+// neither when the data lacks it.
+struct Source {
+  const ByteArray* bytes = nullptr;
+  const FloatArray* floats = nullptr;
+};
+
+Source source_of(const EpisodeBatch& b, const std::string& key) {
+  Source r;
+  if (key == "images/base") r.bytes = b.base_rgb.empty() ? nullptr : &b.base_rgb;
+  else if (key == "images/wrist") r.bytes = b.wrist_rgb.empty() ? nullptr : &b.wrist_rgb;
+  else if (key == "state") r.floats = &b.state;
+  else if (key.rfind("tactile/", 0) == 0) {
+    const auto it = b.tactile.find(key.substr(8));
+    if (it != b.tactile.end()) r.floats = &it->second;
+  }
+  return r;
+}
+
+std::string what_it_has(const EpisodeBatch& b) {
+  std::string s = "state";
+  if (!b.base_rgb.empty()) s += ", images/base";
+  if (!b.wrist_rgb.empty()) s += ", images/wrist";
+  for (const auto& [g, a] : b.tactile) s += ", tactile/" + g;
+  return s;
+}
+
+}  // namespace
+
+TrainBatch make_train_batch(const EpisodeBatch& b, const std::vector<ObservationKey>& keys, const AugmentSpec* augment,
+                            uint64_t seed) {
+  const int64_t B = b.actions.shape.at(0);
+  if (b.state.shape.size() != 3 || b.state.shape[1] != 1)
+    throw Error("training batch", "observation history is not fed to policies yet: n_obs_steps must be 1, the batch has " +
+                                      (b.state.shape.size() == 3 ? std::to_string(b.state.shape[1]) : std::string("?")));
+  TrainBatch out;
+  out.size = B;
+  std::mt19937_64 rng(seed);
+  for (const ObservationKey& k : keys) {
+    const auto src = source_of(b, k.key);
+    if (!src.bytes && !src.floats)
+      throw Error("training batch", "the policy reads '" + k.key + "'; the data has " + what_it_has(b));
+    std::vector<int64_t> shape = {B};
+    if (k.key.rfind("images/", 0) == 0) {
+      const ByteArray& a = *src.bytes;  // [B, 1, H, W, 3]
+      const int64_t H = a.shape[2], W = a.shape[3];
+      torch::Tensor t = torch::empty({B, H, W, 3}, torch::kUInt8);
+      const size_t n = static_cast<size_t>(H * W * 3);
+      const bool wrist = augment && std::find(augment->wrist_cameras.begin(), augment->wrist_cameras.end(), k.key) != augment->wrist_cameras.end();
+      for (int64_t i = 0; i < B; ++i) {
+        const uint8_t* from = a.data.data() + static_cast<size_t>(i) * n;
+        uint8_t* to = t.data_ptr<uint8_t>() + static_cast<size_t>(i) * n;
+        if (augment) augment_image(from, static_cast<int>(H), static_cast<int>(W), draw_augmentation(*augment, wrist, rng), to);
+        else std::copy_n(from, n, to);
+      }
+      out.obs.images[k.key] = t;
+      continue;
+    }
+    const FloatArray& a = *src.floats;  // [B, 1, ...]
+    shape.insert(shape.end(), a.shape.begin() + 2, a.shape.end());
+    torch::Tensor t = torch::from_blob(const_cast<float*>(a.data.data()), shape, torch::kFloat32).clone();
+    if (k.key == "state") out.obs.state = t;
+    else out.obs.tactile[k.key] = t;
+  }
+  out.obs.prompt = b.prompts;
+  out.actions = torch::from_blob(const_cast<float*>(b.actions.data.data()), b.actions.shape, torch::kFloat32).clone();
+  return out;
+}
+
+void check_dataset_fits(const EpisodeDataset& dataset, const std::string& path, const std::vector<ObservationKey>& keys,
+                        int64_t action_dim) {
+  const EpisodeBatch b = dataset.get_batch({0});
+  for (const ObservationKey& k : keys) {
+    const auto src = source_of(b, k.key);
+    if (!src.bytes && !src.floats)
+      throw Error(path, "the policy reads '" + k.key + "'; the demonstrations have " + what_it_has(b) +
+                            " (a file recorded for another task or effector?)");
+    const std::vector<int64_t>& s = src.bytes ? src.bytes->shape : src.floats->shape;  // [1, n_obs, ...]
+    const std::vector<int64_t> per_step(s.begin() + 2, s.end());
+    if (per_step != k.shape)
+      throw Error(path, "'" + k.key + "' is " + shape_string(per_step) + " per step; the policy expects " + shape_string(k.shape));
+  }
+  const int64_t A = b.actions.shape.at(2);
+  if (A != action_dim)
+    throw Error(path, "actions are " + std::to_string(A) + "-D; the policy's effector has " + std::to_string(action_dim) + "-D actions");
+  // Every number must be finite: a NaN in a demonstration would poison the statistics and the loss.
+  for (size_t e = 0; e < dataset.demos().size(); ++e) {
+    const Episode& ep = dataset.episode(e);
+    auto check = [&](const FloatArray& a, const std::string& what) {
+      const int64_t row = a.row_size();
+      for (size_t i = 0; i < a.data.size(); ++i)
+        if (!std::isfinite(a.data[i]))
+          throw Error(path + ":/data/" + dataset.demos()[e] + "/" + what,
+                      "holds a non-finite value (" + std::to_string(a.data[i]) + ") at step " + std::to_string(static_cast<int64_t>(i) / row));
+    };
+    check(ep.actions, "actions");
+    check(ep.state, "obs/state");
+    if (!ep.robot_q.empty()) check(ep.robot_q, "obs/robot_q");
+    for (const auto& [g, a] : ep.tactile) check(a, "obs/tactile/" + g);
+  }
+}
+
+}  // namespace vtla::train
