@@ -8,6 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "expert_cycle.hpp"
 #include "vtla/core/registry.hpp"
 #include "vtla/tasks/task.hpp"
 
@@ -39,25 +40,17 @@ void BM_TactileStep(benchmark::State& state) {
     state.SkipWithError(e.what());
     return;
   }
-  const auto env = tasks::make_env(task, effector, false);
-  const auto expert = tasks::make_expert({true, 0, 3});
-  const auto plan = tasks::plan_episodes(task, task.object_names(false), 64, 1);
-  size_t next = 0;
-  auto start = [&] {
-    const auto& p = plan[next++ % plan.size()];
-    env->reset(p.object, p.seed, p.cell);
-    expert->reset(*env, p.seed);
-  };
-  start();
+  bench::ExpertCycle run(task, effector, false);
+  tasks::TaskEnv* env = run.env.get();
   double sim_s = 0, obs_s = 0, sim_pressed_s = 0, obs_pressed_s = 0;
   int64_t steps = 0, pressed = 0;
   for (auto _ : state) {
     if (env->done()) {
       state.PauseTiming();
-      start();
+      run.start();
       state.ResumeTiming();
     }
-    const auto action = expert->act(*env).action;
+    const auto action = run.expert->act(*env).action;
     const auto t0 = Clock::now();
     env->step(action);
     const auto t1 = Clock::now();

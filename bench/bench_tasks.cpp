@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "expert_cycle.hpp"
 #include "vtla/tasks/task.hpp"
 #include "vtla/tasks/pool.hpp"
 #include "vtla/core/registry.hpp"
@@ -52,25 +53,17 @@ void BM_EnvStep(benchmark::State& state) {
   const tasks::TaskConfig task = task96(1500);
   const auto effector = effector_or_skip(state, task);
   if (!effector) return;
-  const auto env = tasks::make_env(task, effector, render);
-  const auto expert = tasks::make_expert({true, 0, 3});
-  const auto plan = tasks::plan_episodes(task, task.object_names(false), 64, 1);
-  size_t next = 0;
-  auto start = [&] {
-    const auto& p = plan[next++ % plan.size()];
-    env->reset(p.object, p.seed, p.cell);
-    expert->reset(*env, p.seed);
-  };
-  start();
+  bench::ExpertCycle run(task, effector, render);
+  tasks::TaskEnv* env = run.env.get();
   int64_t steps = 0;
   for (auto _ : state) {
     if (env->done()) {
       state.PauseTiming();
-      start();
+      run.start();
       state.ResumeTiming();
     }
     if (render) benchmark::DoNotOptimize(env->observe().base_rgb.data());
-    env->step(expert->act(*env).action);
+    env->step(run.expert->act(*env).action);
     ++steps;
   }
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
