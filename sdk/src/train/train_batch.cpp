@@ -83,21 +83,8 @@ TrainBatch make_train_batch(const EpisodeBatch& b, const std::vector<Observation
 
 void check_dataset_fits(const EpisodeDataset& dataset, const std::string& path, const std::vector<ObservationKey>& keys,
                         int64_t action_dim) {
-  const EpisodeBatch b = dataset.get_batch({0});
-  for (const ObservationKey& k : keys) {
-    const auto src = source_of(b, k.key);
-    if (!src.bytes && !src.floats)
-      throw Error(path, "the policy reads '" + k.key + "'; the demonstrations have " + what_it_has(b) +
-                            " (a file recorded for another task or effector?)");
-    const std::vector<int64_t>& s = src.bytes ? src.bytes->shape : src.floats->shape;  // [1, n_obs, ...]
-    const std::vector<int64_t> per_step(s.begin() + 2, s.end());
-    if (per_step != k.shape)
-      throw Error(path, "'" + k.key + "' is " + shape_string(per_step) + " per step; the policy expects " + shape_string(k.shape));
-  }
-  const int64_t A = b.actions.shape.at(2);
-  if (A != action_dim)
-    throw Error(path, "actions are " + std::to_string(A) + "-D; the policy's effector has " + std::to_string(action_dim) + "-D actions");
-  // Every number must be finite: a NaN in a demonstration would poison the statistics and the loss.
+  // Every number must be finite (checked first: re-basing a chunk would trip over a NaN with a
+  // message that names no file): a NaN in a demonstration would poison the statistics and the loss.
   for (size_t e = 0; e < dataset.demos().size(); ++e) {
     const Episode& ep = dataset.episode(e);
     auto check = [&](const FloatArray& a, const std::string& what) {
@@ -112,6 +99,20 @@ void check_dataset_fits(const EpisodeDataset& dataset, const std::string& path, 
     if (!ep.robot_q.empty()) check(ep.robot_q, "obs/robot_q");
     for (const auto& [g, a] : ep.tactile) check(a, "obs/tactile/" + g);
   }
+  const EpisodeBatch b = dataset.get_batch({0});
+  for (const ObservationKey& k : keys) {
+    const auto src = source_of(b, k.key);
+    if (!src.bytes && !src.floats)
+      throw Error(path, "the policy reads '" + k.key + "'; the demonstrations have " + what_it_has(b) +
+                            " (a file recorded for another task or effector?)");
+    const std::vector<int64_t>& s = src.bytes ? src.bytes->shape : src.floats->shape;  // [1, n_obs, ...]
+    const std::vector<int64_t> per_step(s.begin() + 2, s.end());
+    if (per_step != k.shape)
+      throw Error(path, "'" + k.key + "' is " + shape_string(per_step) + " per step; the policy expects " + shape_string(k.shape));
+  }
+  const int64_t A = b.actions.shape.at(2);
+  if (A != action_dim)
+    throw Error(path, "actions are " + std::to_string(A) + "-D; the policy's effector has " + std::to_string(action_dim) + "-D actions");
 }
 
 }  // namespace vtla::train

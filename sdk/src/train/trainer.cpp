@@ -174,6 +174,7 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
     if (!split.val.empty()) {
       dopt.demos = split.val;
       p.val = std::make_unique<EpisodeDataset>(path, dopt);
+      check_dataset_fits(*p.val, path, keys, A);  // a NaN there would poison the validation loss
     }
     offsets.push_back(n_train);
     val_offsets.push_back(n_val);

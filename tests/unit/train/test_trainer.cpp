@@ -151,12 +151,15 @@ TEST_F(Trainer, BadInputIsRefusedBeforeTheFirstStep) {
     w.append(ep);
     w.finish();
   }
-  TrainOptions nan = options("nan", 2);
-  nan.data = {nan_file};
-  nan.overrides.push_back("train.validation.fraction=0");
-  e = error_of(nan);
-  EXPECT_NE(e.find("nan.h5:/data/demo_1/actions"), std::string::npos) << e;
-  EXPECT_NE(e.find("step 5"), std::string::npos) << e;
+  for (const char* fraction : {"0", "0.5"}) {  // the demo in the training split, or in either
+    TrainOptions nan = options(std::string("nan") + fraction, 2);
+    nan.data = {nan_file};
+    nan.overrides.push_back(std::string("train.validation.fraction=") + fraction);
+    nan.overrides.push_back("train.batch=1");
+    e = error_of(nan);
+    EXPECT_NE(e.find("nan.h5:/data/demo_1/actions"), std::string::npos) << e;
+    EXPECT_NE(e.find("step 5"), std::string::npos) << e;
+  }
 
   TrainOptions missing = options("missing", 2);
   missing.data = {(dir_ / "no_such.h5").string()};
