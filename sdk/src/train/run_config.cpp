@@ -85,8 +85,12 @@ void prepare_run_dir(const std::string& dir, const RunConfig& record, bool resum
                            " (only train.steps may change; start a new run with another --out)");
     }
   }
-  eval::write_text_atomic(config.string(), "# Written by vtla train: the resolved variant this run trains.\n" + to_yaml(record.config));
-  eval::write_text_atomic(run.string(), "# Written by vtla train: the run's data and seed.\n" + to_yaml(record.run));
+}
+
+void write_run_record(const std::string& dir, const RunConfig& record) {
+  const fs::path root(dir);
+  eval::write_text_atomic((root / "config.yaml").string(), "# Written by vtla train: the resolved variant this run trains.\n" + to_yaml(record.config));
+  eval::write_text_atomic((root / "run.yaml").string(), "# Written by vtla train: the run's data and seed.\n" + to_yaml(record.run));
 }
 
 }  // namespace vtla::train

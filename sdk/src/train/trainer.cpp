@@ -198,6 +198,7 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
     for (const auto& [s, n] : ac) stats.count += n;
     policy.set_norm_stats(stats);
   }
+  write_run_record(o.out, run);  // the data fits: from here on the directory holds this run
 
   // Optimiser, EMA, and where a resume continues from.
   const ParamGroups groups = group_parameters(policy.named_parameters(false), recipe);

@@ -133,6 +133,9 @@ TEST_F(Trainer, BadInputIsRefusedBeforeTheFirstStep) {
   big.overrides.push_back("train.batch=100000");
   e = error_of(big);
   EXPECT_NE(e.find("fewer than one batch"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(dir_ / "big" / "config.yaml"));  // a refused command leaves no run behind
+  big.overrides.push_back("train.batch=4");
+  EXPECT_EQ(train(big, test::registry()).steps, 2);      // so the corrected one starts there
 
   TrainOptions hand = options("hand", 2);  // gripper demonstrations for the hand's variant
   hand.variant = std::string(VTLA_SOURCE_DIR) + "/configs/variants/vla_pi0_hand.yaml";

@@ -20,9 +20,12 @@ struct VTLA_API RunConfig {
 
 VTLA_API RunConfig make_run_config(const ConfigNode& variant, const ConfigNode& train_block, const TrainOptions& options);
 
-// Creates `dir` (or checks it, resuming) and writes the record atomically. Errors name the
-// directory: not creatable or writable, already holding another run, a differing record.
+// Creates `dir` (or checks it, resuming). Errors name the directory: not creatable or writable,
+// already holding another run, a differing record. Writes nothing into it.
 VTLA_API void prepare_run_dir(const std::string& dir, const RunConfig& record, bool resume);
+// Writes config.yaml and run.yaml atomically: once the data has been checked, so that a command
+// refused for its data leaves no run behind.
+VTLA_API void write_run_record(const std::string& dir, const RunConfig& record);
 
 // Dotted paths where two configs differ ("train.schedule.peak_lr", "policy.encoders.2").
 VTLA_API std::vector<std::string> differing_keys(const ConfigNode& a, const ConfigNode& b, const std::string& prefix = "");
