@@ -17,15 +17,6 @@ namespace {
 using namespace vtla;
 using Clock = std::chrono::steady_clock;
 
-PluginRegistry& registry() {
-  static PluginRegistry* r = [] {
-    auto* reg = new PluginRegistry();
-    reg->load_default();
-    return reg;
-  }();
-  return *r;
-}
-
 const char* kTasks[] = {"pick_place_gripper", "pick_place_hand"};
 const char* kModels[] = {"geometry", "contact_points"};
 
@@ -35,7 +26,7 @@ void BM_TactileStep(benchmark::State& state) {
   try {
     task = tasks::TaskConfig::load(std::string(VTLA_SOURCE_DIR) + "/configs/tasks/" + kTasks[state.range(0)] + ".yaml");
     task.tactile_model = kModels[state.range(1)];
-    effector = tasks::make_effector(task, registry());
+    effector = tasks::make_effector(task, bench::registry());
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;

@@ -19,15 +19,6 @@ using namespace vtla;
 // As `vtla rollout` does: one llvmpipe raster thread per context (see apps/cmd_rollout.cpp).
 const bool kOneRasterThread = [] { return setenv("LP_NUM_THREADS", "1", /*overwrite=*/0) == 0; }();
 
-PluginRegistry& registry() {
-  static PluginRegistry* r = [] {
-    auto* reg = new PluginRegistry();
-    reg->load_default();
-    return reg;
-  }();
-  return *r;
-}
-
 tasks::TaskConfig task96(int max_steps) {
   tasks::TaskConfig t = tasks::TaskConfig::load(std::string(VTLA_SOURCE_DIR) + "/configs/tasks/pick_place_gripper.yaml");
   t.image_width = t.image_height = 96;
@@ -39,7 +30,7 @@ tasks::TaskConfig task96(int max_steps) {
 // message instead of terminating the program.
 std::shared_ptr<const EndEffector> effector_or_skip(benchmark::State& state, const tasks::TaskConfig& task) {
   try {
-    return tasks::make_effector(task, registry());
+    return tasks::make_effector(task, bench::registry());
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return nullptr;

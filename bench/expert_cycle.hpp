@@ -1,12 +1,23 @@
 #pragma once
-// A task environment driven by its scripted expert over a fixed 64-episode plan (training
+// The plugin registry and a task environment driven by its scripted expert over a fixed 64-episode plan (training
 // objects, seed 1), the episode restarted on demand: what bench_tasks and bench_sim step through.
 #include <memory>
 #include <vector>
 
+#include "vtla/core/registry.hpp"
 #include "vtla/tasks/task.hpp"
 
 namespace vtla::bench {
+
+// Every plugin on the default search path, loaded once per program.
+inline PluginRegistry& registry() {
+  static PluginRegistry* r = [] {
+    auto* reg = new PluginRegistry();
+    reg->load_default();
+    return reg;
+  }();
+  return *r;
+}
 
 struct ExpertCycle {
   ExpertCycle(const tasks::TaskConfig& task, std::shared_ptr<const EndEffector> effector, bool render)
