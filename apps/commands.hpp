@@ -27,6 +27,7 @@ void add_rollout_command(CLI::App& app);  // VTLA_WITH_SIM only
 void add_task_command(CLI::App& app);     // VTLA_WITH_SIM only (cmd_task.cpp)
 void add_objtac_command(CLI::App& app);
 void add_train_command(CLI::App& app);     // cmd_train.cpp
+void add_eval_command(CLI::App& app);      // cmd_eval.cpp
 
 // Shared helpers (common.cpp).
 // A registry with every plugin found on the default search path.

@@ -153,7 +153,7 @@ presets:
     batch: 32
     n_obs_steps: 1
     optimizer: {type: adamw, betas: [0.9, 0.95], eps: 1.0e-8, weight_decay: 1.0e-10}
-    schedule: {type: cosine, peak_lr: 2.5e-4, warmup_steps: 100, decay_steps: 3000, final_lr: 2.5e-5}
+    schedule: {type: cosine, peak_lr: 2.5e-4, warmup_steps: 100, decay_steps: 0, final_lr: 2.5e-5}
     clip_grad_norm: 1.0
     ema: {decay: 0.99}
     augment: {crop_scale: 0.95, rotate_deg: 5, brightness: 0.3, contrast: 0.4, saturation: 0.5, wrist_cameras: [images/wrist]}
@@ -166,7 +166,7 @@ presets:
     batch: 32
     n_obs_steps: 2
     optimizer: {type: adamw, betas: [0.95, 0.999], eps: 1.0e-8, weight_decay: 1.0e-6}
-    schedule: {type: cosine, peak_lr: 1.0e-4, warmup_steps: 100, decay_steps: 3000, final_lr: 0.0}
+    schedule: {type: cosine, peak_lr: 1.0e-4, warmup_steps: 100, decay_steps: 0, final_lr: 0.0}
     clip_grad_norm: 0.0
     ema: {decay: 0.9999, power: 0.75}
     augment: {crop_scale: 0.95, rotate_deg: 0, brightness: 0, contrast: 0, saturation: 0}
