@@ -1,11 +1,18 @@
 // vtla train: a variant's policy from demonstrations, with the recipe of its `train:` block
 // (docs/training.md). The flags are shorthands for --set train.<key>=<value>.
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
+#include "vtla/core/error.hpp"
 #include "vtla/train/trainer.hpp"
+#ifdef VTLA_WITH_SIM
+#include "vtla/eval/metrics.hpp"
+#include "vtla/tasks/checkpoint_rollouts.hpp"
+#endif
 
 namespace vtla::cli {
 
@@ -15,7 +22,38 @@ struct TrainArgs {
   train::TrainOptions options;
   int64_t steps = 0, batch = 0, checkpoint_every = 0, log_every = 0;
   bool quiet = false;
+  // --eval-task: seeded rollouts of the checkpoint every --eval-every steps.
+  std::string eval_task, eval_objects;
+  int eval_episodes = 16, eval_workers = 1, eval_execute_horizon = 0;
 };
+
+#ifdef VTLA_WITH_SIM
+// Rolls the checkpoint out on the task; keeps the episodes' rows in RUN/eval/<step>/.
+double evaluate_checkpoint(const TrainArgs& a, const std::string& checkpoint, int64_t step) {
+  tasks::RolloutSpec spec;
+  spec.task = a.eval_task;
+  for (size_t b = 0; b < a.eval_objects.size();) {
+    size_t e = a.eval_objects.find(',', b);
+    if (e == std::string::npos) e = a.eval_objects.size();
+    if (e > b) spec.objects.push_back(a.eval_objects.substr(b, e - b));
+    b = e + 1;
+  }
+  spec.episodes = a.eval_episodes;
+  spec.seed = a.options.seed;
+  spec.workers = a.eval_workers;
+  spec.threads = std::max(1, a.options.threads);
+  spec.execute_horizon = a.eval_execute_horizon;
+  const auto rows = tasks::rollout_checkpoint(checkpoint, spec, default_registry());
+  const std::filesystem::path dir = std::filesystem::path(a.options.out) / "eval" / std::to_string(step);
+  std::filesystem::create_directories(dir);
+  eval::write_text_atomic((dir / "metrics.csv").string(), eval::metrics_csv(rows));
+  eval::write_text_atomic((dir / "summary.md").string(),
+                          eval::summary_markdown(rows, a.eval_task + ": checkpoint " + std::to_string(step) + ", " +
+                                                           std::to_string(rows.size()) + " episodes, seed " +
+                                                           std::to_string(spec.seed)));
+  return tasks::success_rate(rows);
+}
+#endif
 
 void run_train(TrainArgs a) {
   auto set = [&](const char* key, int64_t v) {
@@ -25,12 +63,23 @@ void run_train(TrainArgs a) {
   set("batch", a.batch);
   set("checkpoint.every", a.checkpoint_every);
   set("log_every", a.log_every);
+  if (!a.eval_task.empty()) {
+#ifdef VTLA_WITH_SIM
+    if (a.options.eval_every <= 0) a.options.eval_every = a.steps > 0 ? std::max<int64_t>(1, a.steps / 4) : 1000;
+    a.options.evaluate = [a](const std::string& checkpoint, int64_t step) { return evaluate_checkpoint(a, checkpoint, step); };
+#else
+    throw Error("vtla train --eval-task", "this build has no simulator (configure with VTLA_WITH_SIM=ON)");
+#endif
+  } else if (a.options.eval_every > 0) {
+    throw Error("vtla train --eval-every", "needs --eval-task (the task to roll the checkpoints out on)");
+  }
   ProgressBar bar("steps");
   const train::TrainResult r = train::train(a.options, default_registry(), [&](const train::TrainProgress& p) {
     if (a.quiet) return;
     char what[160];
     std::snprintf(what, sizeof what, "loss %.4f  lr %.2e  %.1f samples/s", p.loss, p.lr, p.samples_per_s);
     bar.update(static_cast<size_t>(p.step), static_cast<size_t>(p.steps), what);
+    if (p.event.find("success rate") != std::string::npos) std::cerr << "\nstep " << p.step << ": " << p.event << "\n";
   });
   if (r.steps == r.first_step)
     std::cout << "nothing to train: the run in " << a.options.out << " already has its " << r.steps << " steps\n";
@@ -58,6 +107,15 @@ void add_train_command(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   c->add_flag("--random-init", a->options.random_init, "Fresh encoder weights instead of the blocks' init: sources");
   c->add_flag("--resume", a->options.resume, "Continue the run in --out from its newest complete checkpoint");
+  c->add_option("--eval-task", a->eval_task, "Roll checkpoints out on this task (e.g. pick_place_gripper) during training");
+  c->add_option("--eval-every", a->options.eval_every, "Steps between evaluations (default: a quarter of --steps, else 1000)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--eval-episodes", a->eval_episodes, "Seeded episodes per evaluation (default 16)")->check(CLI::PositiveNumber);
+  c->add_option("--eval-objects", a->eval_objects, "Comma-separated objects (default: the task's training objects)");
+  c->add_option("--eval-workers", a->eval_workers, "Environments in parallel during an evaluation (default 1)")
+      ->check(CLI::Range(1, 64));
+  c->add_option("--eval-execute-horizon", a->eval_execute_horizon, "Actions executed per chunk (default 0: all)")
+      ->check(CLI::NonNegativeNumber);
   c->add_flag("--quiet", a->quiet, "No progress bar");
   c->callback([a] { run_train(*a); });
 }

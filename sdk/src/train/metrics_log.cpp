@@ -16,7 +16,9 @@ namespace vtla::train {
 
 namespace {
 
-const char* kHeader = "step,epoch,loss,val_loss,lr,grad_norm,samples_per_s,data_wait_fraction";
+const std::string kHeader = "step,epoch,loss,val_loss,lr,grad_norm,samples_per_s,data_wait_fraction,eval_success_rate";
+// Before in-training evaluation: the same columns without the last (a resume keeps reading it).
+const std::string kHeaderV1 = "step,epoch,loss,val_loss,lr,grad_norm,samples_per_s,data_wait_fraction";
 
 }  // namespace
 
@@ -26,17 +28,19 @@ MetricsLog::MetricsLog(std::string csv_path, int64_t keep_through_step) : path_(
   if (!in) return;
   std::string line;
   std::getline(in, line);
-  if (line != kHeader) throw Error(path_, "is not a vtla train metrics.csv (header '" + line + "')");
+  if (line != kHeader && line != kHeaderV1) throw Error(path_, "is not a vtla train metrics.csv (header '" + line + "')");
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    if (f.size() != 8) continue;  // a torn line cannot happen (atomic rewrites); skip anything odd
+    if (!line.empty() && line.back() == ',') f.emplace_back();  // getline drops a trailing empty field
+    if (f.size() != 8 && f.size() != 9) continue;  // a torn line cannot happen (atomic rewrites); skip anything odd
     MetricsRow r;
     r.step = std::stoll(f[0]), r.epoch = std::stoll(f[1]), r.loss = std::stod(f[2]);
     r.val_loss = f[3].empty() ? -1 : std::stod(f[3]);
     r.lr = std::stod(f[4]), r.grad_norm = std::stod(f[5]), r.samples_per_s = std::stod(f[6]), r.data_wait_fraction = std::stod(f[7]);
+    r.eval_success_rate = f.size() == 9 && !f[8].empty() ? std::stod(f[8]) : -1;
     if (r.step <= keep_through_step) rows_.push_back(r);
   }
 }
@@ -53,7 +57,9 @@ void MetricsLog::write() const {
   for (const MetricsRow& r : rows_) {
     os << r.step << ',' << r.epoch << ',' << r.loss << ',';
     if (r.val_loss >= 0) os << r.val_loss;
-    os << ',' << r.lr << ',' << r.grad_norm << ',' << r.samples_per_s << ',' << r.data_wait_fraction << "\n";
+    os << ',' << r.lr << ',' << r.grad_norm << ',' << r.samples_per_s << ',' << r.data_wait_fraction << ',';
+    if (r.eval_success_rate >= 0) os << r.eval_success_rate;
+    os << "\n";
   }
   eval::write_text_atomic(path_, os.str());
 }

@@ -2,6 +2,8 @@
 // schema cannot express (betas, the schedule's order of steps, fractions).
 #include "vtla/train/recipe.hpp"
 
+#include <algorithm>
+
 #include "vtla/core/error.hpp"
 #include "vtla/core/param_schema.hpp"
 
@@ -133,7 +135,8 @@ TrainRecipe TrainRecipe::from_config(const ConfigNode& train) {
   r.schedule.peak_lr = s.at("peak_lr").as_float();
   r.schedule.warmup_steps = s.at("warmup_steps").as_int();
   r.schedule.decay_steps = s.at("decay_steps").as_int();
-  if (r.schedule.decay_steps == 0) r.schedule.decay_steps = r.steps;
+  // 0: the decay follows the run's length (a run shorter than its warmup only warms up).
+  if (r.schedule.decay_steps == 0) r.schedule.decay_steps = std::max(r.steps, r.schedule.warmup_steps + 1);
   r.schedule.final_lr = s.at("final_lr").as_float();
   if (!(r.schedule.peak_lr > 0)) throw Error(s.at("peak_lr").loc().str(), "train.schedule.peak_lr must be > 0");
   if (r.schedule.final_lr > r.schedule.peak_lr)

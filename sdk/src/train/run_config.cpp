@@ -64,6 +64,7 @@ void prepare_run_dir(const std::string& dir, const RunConfig& record, bool resum
     if (!resume)
       throw Error(dir, "already holds a training run (config.yaml): continue it with --resume, or give another --out");
     std::vector<std::string> diff;
+    bool steps_changed = false;
     for (const auto& [file, mine] : {std::pair{config, &record.config}, std::pair{run, &record.run}}) {
       ConfigNode stored;
       try {
@@ -75,7 +76,8 @@ void prepare_run_dir(const std::string& dir, const RunConfig& record, bool resum
         throw e.with_context("resuming " + dir);
       }
       for (const auto& k : differing_keys(stored, parse_yaml(to_yaml(*mine), file.string())))
-        if (k != "train.steps") diff.push_back(k);
+        if (k == "train.steps") steps_changed = true;
+        else diff.push_back(k);
     }
     if (!diff.empty()) {
       std::string list;
@@ -84,6 +86,15 @@ void prepare_run_dir(const std::string& dir, const RunConfig& record, bool resum
       throw Error(dir, "--resume: this command's config differs from the run's at " + list +
                            " (only train.steps may change; start a new run with another --out)");
     }
+    // A cosine decay that follows train.steps would change under the steps already taken.
+    const ConfigNode* train = record.config.find("train");
+    const ConfigNode* schedule = train ? train->find("schedule") : nullptr;
+    const ConfigNode* decay = schedule ? schedule->find("decay_steps") : nullptr;
+    const ConfigNode* type = schedule ? schedule->find("type") : nullptr;
+    if (steps_changed && (!type || type->as_string() == "cosine") && (!decay || decay->as_int() == 0))
+      throw Error(dir, "--resume with another train.steps: the run's train.schedule.decay_steps is 0, so its cosine decay "
+                       "follows train.steps and the schedule of the steps already taken would change (start a new run "
+                       "with an explicit decay_steps to extend runs later)");
   }
 }
 

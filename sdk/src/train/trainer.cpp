@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -285,18 +286,28 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
       val_loss = validate();
       policy.train(true);
     }
-    if (done % recipe.log_every == 0 || done == recipe.steps || val_loss >= 0) {
+    // A checkpoint at its interval, at the end, and wherever an evaluation rolls it out.
+    const bool evaluate = o.evaluate && o.eval_every > 0 && (done % o.eval_every == 0 || done == recipe.steps);
+    double success = -1;
+    if (done % recipe.checkpoint_every == 0 || done == recipe.steps || evaluate) {
+      result.last_checkpoint = write_checkpoint(o.out, done, policy, ema.get(), *optimizer, recipe.keep_checkpoints);
+      pr.event = "checkpoint " + result.last_checkpoint;
+      if (evaluate) {
+        success = o.evaluate(result.last_checkpoint, done);
+        char buf[64];
+        std::snprintf(buf, sizeof buf, ", success rate %.3f", success);
+        pr.event += buf;
+      }
+    }
+    if (done % recipe.log_every == 0 || done == recipe.steps || val_loss >= 0 || success >= 0) {
       MetricsRow row;
       row.step = done, row.epoch = step / per_epoch, row.loss = loss_value, row.val_loss = val_loss, row.lr = lr;
       row.grad_norm = grad_norm, row.samples_per_s = pr.samples_per_s;
       row.data_wait_fraction = window_s > 0 ? window_wait / window_s : 0;
+      row.eval_success_rate = success;
       log.append(row);
       log.plot((fs::path(o.out) / "loss.png").string());
       window_s = window_wait = 0, window_steps = 0;
-    }
-    if (done % recipe.checkpoint_every == 0 || done == recipe.steps) {
-      result.last_checkpoint = write_checkpoint(o.out, done, policy, ema.get(), *optimizer, recipe.keep_checkpoints);
-      pr.event = "checkpoint " + result.last_checkpoint;
     }
     if (on_progress) on_progress(pr);
   }

@@ -20,6 +20,10 @@
 #include "vtla/policy/threading.hpp"
 #include "vtla/train/checkpoint.hpp"
 #include "vtla/train/metrics_log.hpp"
+#include "vtla/train/offline_eval.hpp"
+#include "vtla/data/chunk_frames.hpp"
+#include "vtla/core/end_effector.hpp"
+#include "vtla/tasks/checkpoint_rollouts.hpp"
 #include "vtla/train/trainer.hpp"
 
 namespace vtla::train {
@@ -50,7 +54,9 @@ class Trainer : public testing::Test {
     o.seed = 4;
     o.threads = 1;
     o.overrides = {"train.steps=" + std::to_string(steps), "train.batch=4", "train.log_every=1", "train.checkpoint.every=3",
-                   "train.checkpoint.keep=2", "train.validation.every=6", "train.validation.batches=2"};
+                   "train.checkpoint.keep=2", "train.validation.every=6", "train.validation.batches=2",
+                   // a schedule that does not follow train.steps, so a run can be extended (12 = 6 + 6)
+                   "train.schedule.warmup_steps=2", "train.schedule.decay_steps=12"};
     return o;
   }
 
@@ -106,6 +112,81 @@ TEST_F(Trainer, ResumeIsExact) {
   EXPECT_EQ(train(again, test::registry()).first_step, 12);
 }
 
+TEST_F(Trainer, EvaluationRollsCheckpointsOutAndLogsTheSuccessRate) {
+  TrainOptions o = options("evaluated", 6);
+  o.eval_every = 4;  // steps 4 and 6 (the end)
+  std::vector<std::pair<std::string, int64_t>> calls;
+  o.evaluate = [&](const std::string& checkpoint, int64_t step) {
+    calls.emplace_back(checkpoint, step);
+    tasks::RolloutSpec spec;
+    spec.task = std::string(VTLA_SOURCE_DIR) + "/configs/tasks/pick_place_gripper.yaml";
+    spec.episodes = 1;
+    spec.max_steps = 12;  // a short episode: the point is that the checkpoint drives the task
+    const auto rows = tasks::rollout_checkpoint(checkpoint, spec, test::registry());
+    EXPECT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows[0].completion_steps, 12);  // 6 steps of training do not pick anything up
+    return step == 4 ? 0.25 : tasks::success_rate(rows);
+  };
+  ASSERT_EQ(train(o, test::registry()).steps, 6);
+  ASSERT_EQ(calls.size(), 2u);
+  EXPECT_EQ(calls[0].second, 4);
+  EXPECT_EQ(calls[0].first, (dir_ / "evaluated/checkpoints/4").string());  // written for the evaluation
+  EXPECT_EQ(calls[1].second, 6);
+  MetricsLog log((dir_ / "evaluated/metrics.csv").string(), 1000);
+  int evaluated = 0;
+  for (const MetricsRow& r : log.rows()) {
+    if (r.step == 4) EXPECT_DOUBLE_EQ(r.eval_success_rate, 0.25);
+    else if (r.step == 6) EXPECT_DOUBLE_EQ(r.eval_success_rate, 0.0);
+    else EXPECT_LT(r.eval_success_rate, 0);
+    evaluated += r.eval_success_rate >= 0;
+  }
+  EXPECT_EQ(evaluated, 2);
+}
+
+TEST_F(Trainer, OfflineEvaluationScoresChunksInTheDemonstrationsFrame) {
+  ASSERT_EQ(train(options("offline", 2), test::registry()).steps, 2);
+  Policy policy = Policy::load((dir_ / "offline/checkpoints/last").string(), test::registry());
+  OfflineEvalOptions eo;
+  eo.data = {demos_};
+  eo.stride = 7;
+  const OfflineEvalResult r = evaluate_offline(policy, eo);
+  EpisodeReader reader(demos_);
+  int64_t chunks = 0;
+  for (const auto& d : reader.demos()) chunks += (reader.length(d) + eo.stride - 1) / eo.stride;
+  ASSERT_FALSE(r.objects.empty());
+  const OfflineScore& all = r.objects.back();
+  EXPECT_EQ(all.object, "all");
+  EXPECT_EQ(all.demos, static_cast<int64_t>(reader.demos().size()));
+  EXPECT_EQ(all.chunks, chunks);
+  int64_t steps = 0;
+  double se = 0;
+  for (size_t i = 0; i + 1 < r.objects.size(); ++i) steps += r.objects[i].steps, se += r.objects[i].mse * r.objects[i].steps;
+  EXPECT_EQ(steps, all.steps);
+  EXPECT_NEAR(se / steps, all.mse, 1e-9 * (1 + all.mse));
+  EXPECT_GT(all.position_mm, 0);  // 2 steps of training predict nothing exact
+  EXPECT_EQ(r.dim_mse.size(), 10u);
+  // The demonstrated targets the figure shows are the recorded actions decoded from their own
+  // recorded states (independent of the re-basing the scores use).
+  ASSERT_FALSE(r.trajectories.empty());
+  const OfflineTrajectory& tr = r.trajectories.front();
+  const Episode ep = reader.read(tr.demo, false);
+  const auto& ee = *policy.composition().end_effector();
+  ASSERT_EQ(static_cast<int64_t>(tr.demonstrated.size()), ep.length());
+  for (int64_t t = 0; t < ep.length(); ++t) {
+    const RobotState rs = robot_state_from_q(ee, ep.robot_q.data.data() + t * ep.robot_q.row_size(), ep.robot_q.row_size());
+    Eigen::MatrixXd a(1, ep.actions.row_size());
+    for (int64_t j = 0; j < a.cols(); ++j) a(0, j) = ep.actions.data[static_cast<size_t>(t * a.cols() + j)];
+    const EffectorCommand c = ee.decode_poses(a, rs).at(0);
+    if (!std::isfinite(tr.demonstrated[static_cast<size_t>(t)][0])) continue;  // past the last chunk of a stride
+    EXPECT_NEAR(tr.demonstrated[static_cast<size_t>(t)][1], c.tool_pose.translation().y(), 1e-5) << "step " << t;
+    EXPECT_NEAR(tr.demonstrated[static_cast<size_t>(t)][3], c.gripper_width, 1e-5) << "step " << t;
+  }
+  const fs::path png = dir_ / "offline" / "plot.png";
+  write_offline_plot(tr, png.string());
+  EXPECT_GT(fs::file_size(png), 1000u);
+  EXPECT_NE(offline_markdown(r, "t").find("| **all** |"), std::string::npos);
+}
+
 std::string error_of(const TrainOptions& o) {
   try {
     train(o, test::registry());
@@ -128,6 +209,14 @@ TEST_F(Trainer, BadInputIsRefusedBeforeTheFirstStep) {
   e = error_of(other);
   EXPECT_NE(e.find("train.schedule.peak_lr"), std::string::npos) << e;
   EXPECT_EQ(fs::last_write_time(metrics), before);
+  // A decay that follows train.steps cannot be extended: the steps taken would change schedule.
+  TrainOptions follow = options("follow", 2);
+  follow.overrides.push_back("train.schedule.decay_steps=0");
+  ASSERT_EQ(train(follow, test::registry()).steps, 2);
+  follow.overrides.push_back("train.steps=4");
+  follow.resume = true;
+  e = error_of(follow);
+  EXPECT_NE(e.find("decay_steps is 0"), std::string::npos) << e;
 
   TrainOptions big = options("big", 2);
   big.overrides.push_back("train.batch=100000");

@@ -1,7 +1,8 @@
 #pragma once
 // RUN_DIR/metrics.csv and its loss-curve picture (docs/training.md, "Logs"). One row per logged
 // step: step, epoch, loss, val_loss (empty when not measured at that step), lr, grad_norm,
-// samples_per_s, data_wait_fraction. The file is rewritten atomically at every append, so a
+// samples_per_s, data_wait_fraction, eval_success_rate (empty unless --eval-task rolled out that step's
+// checkpoint). The file is rewritten atomically at every append, so a
 // killed run never leaves a torn row; a resumed run first drops the rows after its checkpoint.
 #include <cstdint>
 #include <string>
@@ -15,6 +16,7 @@ struct VTLA_API MetricsRow {
   int64_t step = 0, epoch = 0;
   double loss = 0, val_loss = -1;  // val_loss < 0: not measured
   double lr = 0, grad_norm = 0, samples_per_s = 0, data_wait_fraction = 0;
+  double eval_success_rate = -1;   // < 0: not evaluated
 };
 
 class VTLA_API MetricsLog {

@@ -29,13 +29,19 @@ struct VTLA_API TrainOptions {
   int threads = 0;                     // 0 = the config's runtime.threads
   bool random_init = false;            // fresh encoder weights instead of the `init:` sources
   bool resume = false;
+  // In-training evaluation: every `eval_every` steps (and at the last step) a checkpoint is
+  // written and `evaluate(checkpoint_dir, step)` returns a success rate in [0, 1], logged in
+  // metrics.csv as eval_success_rate. The CLI's --eval-task passes seeded benchmark rollouts
+  // (tasks/checkpoint_rollouts.hpp); the trainer itself knows no simulator.
+  int64_t eval_every = 0;
+  std::function<double(const std::string& checkpoint, int64_t step)> evaluate;
 };
 
 // What the trainer reports as it goes (the CLI's progress bar).
 struct VTLA_API TrainProgress {
   int64_t step = 0, steps = 0;  // steps done, of the run's total
   double loss = 0, lr = 0, samples_per_s = 0;
-  std::string event;            // "" | "validation" | "checkpoint <dir>"
+  std::string event;            // "" | "checkpoint <dir>" | "checkpoint <dir>, success rate <sr>"
 };
 
 struct VTLA_API TrainResult {
