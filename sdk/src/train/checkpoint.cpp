@@ -23,6 +23,7 @@ bool is_step_name(const std::string& s) { return !s.empty() && std::all_of(s.beg
 bool complete(const fs::path& dir) {
   std::error_code ec;
   return fs::is_regular_file(dir / "trainer_state.yaml", ec) && fs::is_regular_file(dir / "weights.safetensors", ec) &&
+         fs::is_regular_file(dir / "config.yaml", ec) &&
          fs::is_regular_file(dir / "raw_weights.safetensors", ec) && fs::is_regular_file(dir / "optimizer.pt", ec);
 }
 
@@ -126,6 +127,19 @@ std::optional<std::string> latest_checkpoint(const std::string& run_dir) {
   }
   if (steps.empty()) return std::nullopt;
   return (root / std::to_string(*std::max_element(steps.begin(), steps.end()))).string();
+}
+
+int remove_stale_temporaries(const std::string& run_dir) {
+  const fs::path root = fs::path(run_dir) / "checkpoints";
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(root, ec)) {
+    const std::string n = entry.path().filename().string();
+    if (n.rfind(".tmp-", 0) == 0 || n.rfind(".last-", 0) == 0) stale.push_back(entry.path());
+  }
+  int removed = 0;
+  for (const fs::path& p : stale) removed += fs::remove_all(p, ec) > 0 ? 1 : 0;
+  return removed;
 }
 
 int64_t read_checkpoint(const std::string& dir, Policy& policy, Ema* ema, torch::optim::Optimizer& optimizer) {

@@ -208,6 +208,7 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
   trainable.insert(trainable.end(), groups.no_decay.begin(), groups.no_decay.end());
   std::unique_ptr<Ema> ema = recipe.ema.enabled ? std::make_unique<Ema>(trainable, recipe.ema) : nullptr;
   TrainResult result;
+  remove_stale_temporaries(o.out);  // a killed run's half-written checkpoint
   int64_t step0 = 0;
   if (o.resume) {
     if (const auto last = latest_checkpoint(o.out)) {

@@ -5,12 +5,18 @@
 // error naming the file, key or shape, leaving an existing run untouched.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <random>
+#include <thread>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 #include "build_registry.hpp"
 #include "vtla/core/error.hpp"
@@ -185,6 +191,84 @@ TEST_F(Trainer, OfflineEvaluationScoresChunksInTheDemonstrationsFrame) {
   write_offline_plot(tr, png.string());
   EXPECT_GT(fs::file_size(png), 1000u);
   EXPECT_NE(offline_markdown(r, "t").find("| **all** |"), std::string::npos);
+}
+
+// `vtla train` as a child process (fork + exec), its output discarded.
+pid_t spawn_train(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    std::FILE* null = std::fopen("/dev/null", "w");
+    if (null) ::dup2(::fileno(null), 1), ::dup2(::fileno(null), 2);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+TEST_F(Trainer, KillNineDuringCheckpointWritesKeepsTheNewestCompleteOne) {
+  // A checkpoint at every step; each kill lands at a seeded random time inside a checkpoint write:
+  // once the run has written its first checkpoint, the test waits a random time, then for a
+  // write to start (its temp directory appears), then a random fraction of a write more.
+  const fs::path run = dir_ / "killed";
+  std::vector<std::string> args = {std::string(VTLA_BINARY_DIR) + "/bin/vtla", "train", kVariant, "--data", demos_, "--out",
+                                   run.string(), "--random-init", "--threads", "1", "--seed", "4", "--quiet"};
+  const std::vector<std::string> sets = {"train.batch=4", "train.checkpoint.every=1", "train.checkpoint.keep=2",
+                                         "train.log_every=1", "train.validation.every=1000000",
+                                         "train.schedule.warmup_steps=2", "train.schedule.decay_steps=100000"};
+  for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
+  args.insert(args.end(), {"--set", "train.steps=100000"});
+  std::mt19937 rng(20);
+  std::uniform_int_distribution<int> delay_ms(0, 100), write_us(0, 8000);
+  auto writing = [&] {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(run / "checkpoints", ec))
+      if (e.path().filename().string().rfind(".tmp-", 0) == 0) return true;
+    return false;
+  };
+  int64_t newest = 0;
+  int in_flight = 0;  // kills that left a half-written checkpoint behind
+  for (int kill = 0; kill < 20; ++kill) {
+    std::vector<std::string> a = args;
+    if (kill > 0) a.push_back("--resume");
+    const pid_t pid = spawn_train(a);
+    ASSERT_GT(pid, 0);
+    // Wait for this process's first new checkpoint (the previous kill's newest + 1).
+    const fs::path first = run / "checkpoints" / std::to_string(newest + 1);
+    for (int i = 0; i < 3000 && !fs::exists(first); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(fs::exists(first)) << "kill " << kill << ": the resumed run never wrote step " << newest + 1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    for (int i = 0; i < 200000 && !writing(); ++i) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    std::this_thread::sleep_for(std::chrono::microseconds(write_us(rng)));
+    ASSERT_EQ(::kill(pid, SIGKILL), 0);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "kill " << kill << ": the run ended by itself";
+    in_flight += writing() ? 1 : 0;
+    // The newest complete checkpoint loads, as a policy and as a training state; it never goes back.
+    const auto latest = latest_checkpoint(run.string());
+    ASSERT_TRUE(latest.has_value()) << "kill " << kill;
+    const int64_t step = std::stoll(fs::path(*latest).filename().string());
+    EXPECT_GE(step, newest + 1) << "kill " << kill;
+    Policy p = Policy::load(*latest, test::registry());
+    EXPECT_TRUE(p.norm_stats().has_value());
+    newest = step;
+  }
+  std::cout << in_flight << " of 20 kills landed inside a checkpoint write; the newest checkpoint reached step " << newest << "\n";
+  EXPECT_GE(in_flight, 10) << "too few kills landed inside a checkpoint write to test anything";
+  // --resume picks the newest complete checkpoint and continues from it (the stale temp
+  // directories of the killed writers do not block it, and are removed).
+  TrainOptions o = options("killed", newest + 2);
+  o.overrides = sets;
+  o.overrides.push_back("train.steps=" + std::to_string(newest + 2));
+  o.resume = true;
+  const TrainResult r = train(o, test::registry());
+  EXPECT_EQ(r.first_step, newest);
+  EXPECT_EQ(r.steps, newest + 2);
+  for (const auto& e : fs::directory_iterator(run / "checkpoints"))
+    EXPECT_NE(e.path().filename().string().rfind(".tmp-", 0), 0u) << e.path();
 }
 
 std::string error_of(const TrainOptions& o) {

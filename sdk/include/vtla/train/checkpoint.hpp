@@ -27,6 +27,11 @@ VTLA_API std::string write_checkpoint(const std::string& run_dir, int64_t step, 
 // directory), or nullopt when there is none.
 VTLA_API std::optional<std::string> latest_checkpoint(const std::string& run_dir);
 
+// Removes what killed writers left in RUN_DIR/checkpoints: `.tmp-<step>-<pid>` directories and
+// `.last-<pid>` links (the trainer calls it before its first step; one trainer owns a run).
+// Returns how many it removed.
+VTLA_API int remove_stale_temporaries(const std::string& run_dir);
+
 // Restores raw weights, EMA averages and optimiser state from a checkpoint; returns its step.
 // Errors name the file.
 VTLA_API int64_t read_checkpoint(const std::string& dir, Policy& policy, Ema* ema, torch::optim::Optimizer& optimizer);
