@@ -14,6 +14,7 @@
 #include "vtla/core/registry.hpp"
 #include "vtla/data/episode_dataset.hpp"
 #include "vtla/eval/metrics.hpp"
+#include "vtla/policy/allocator.hpp"
 #include "vtla/policy/policy.hpp"
 #include "vtla/policy/threading.hpp"
 #include "vtla/train/batch_sampler.hpp"
@@ -134,6 +135,7 @@ DimStats merge(const std::vector<std::pair<DimStats, int64_t>>& parts) {
 
 TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::function<void(const TrainProgress&)>& on_progress) {
   const auto t_start = Clock::now();
+  reuse_freed_tensor_memory();  // no page faults for every step's buffers (allocator.hpp)
   if (o.data.empty()) throw Error("vtla train", "no demonstrations: give at least one --data FILE.h5");
   if (o.out.empty()) throw Error("vtla train", "no run directory: give --out DIR");
   const ConfigNode config = load_variant(o.variant, o.scale, o.overrides);
