@@ -31,6 +31,14 @@ Source source_of(const EpisodeBatch& b, const std::string& key) {
   return r;
 }
 
+// splitmix64 of (seed, a, b): the generator of one image's augmentation.
+uint64_t mix(uint64_t seed, uint64_t a, uint64_t b) {
+  uint64_t z = seed + 0x9E3779B97F4A7C15ull * (a + 1) + 0xD1B54A32D192ED03ull * (b + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 std::string what_it_has(const EpisodeBatch& b) {
   std::string s = "state";
   if (!b.base_rgb.empty()) s += ", images/base";
@@ -42,15 +50,15 @@ std::string what_it_has(const EpisodeBatch& b) {
 }  // namespace
 
 TrainBatch make_train_batch(const EpisodeBatch& b, const std::vector<ObservationKey>& keys, const AugmentSpec* augment,
-                            uint64_t seed) {
+                            uint64_t seed, int64_t first_position) {
   const int64_t B = b.actions.shape.at(0);
   if (b.state.shape.size() != 3 || b.state.shape[1] != 1)
     throw Error("training batch", "observation history is not fed to policies yet: n_obs_steps must be 1, the batch has " +
                                       (b.state.shape.size() == 3 ? std::to_string(b.state.shape[1]) : std::string("?")));
   TrainBatch out;
   out.size = B;
-  std::mt19937_64 rng(seed);
-  for (const ObservationKey& k : keys) {
+  for (size_t key_index = 0; key_index < keys.size(); ++key_index) {
+    const ObservationKey& k = keys[key_index];
     const auto src = source_of(b, k.key);
     if (!src.bytes && !src.floats)
       throw Error("training batch", "the policy reads '" + k.key + "'; the data has " + what_it_has(b));
@@ -64,8 +72,12 @@ TrainBatch make_train_batch(const EpisodeBatch& b, const std::vector<Observation
       for (int64_t i = 0; i < B; ++i) {
         const uint8_t* from = a.data.data() + static_cast<size_t>(i) * n;
         uint8_t* to = t.data_ptr<uint8_t>() + static_cast<size_t>(i) * n;
-        if (augment) augment_image(from, static_cast<int>(H), static_cast<int>(W), draw_augmentation(*augment, wrist, rng), to);
-        else std::copy_n(from, n, to);
+        if (augment) {
+          std::mt19937_64 rng(mix(seed, static_cast<uint64_t>(first_position + i), key_index));
+          augment_image(from, static_cast<int>(H), static_cast<int>(W), draw_augmentation(*augment, wrist, rng), to);
+        } else {
+          std::copy_n(from, n, to);
+        }
       }
       out.obs.images[k.key] = t;
       continue;

@@ -1,9 +1,12 @@
 #pragma once
 // A training batch as the Policy reads it (docs/training.md, "Data"): the episode dataset's
 // stacked samples turned into an Observation (cameras [B,H,W,3] uint8, tactile groups [B,n,3]
-// newtons, state [B,S], prompts) and the action chunks [B,H,A], cameras augmented by the recipe
-// with a per-batch seed. Only the keys the policy reads are taken; a key the data lacks, or one
-// whose per-step shape differs from what the policy expects, is an Error naming both.
+// newtons, state [B,S], prompts) and the action chunks [B,H,A], cameras augmented by the recipe.
+// Each image's augmentation is drawn from (the step's seed, the sample's position in the global
+// batch, the camera) alone, so a rank's slice of a global batch is augmented exactly as the same
+// samples are in the whole batch of one process. Only the keys the policy reads are taken; a key
+// the data lacks, or one whose per-step shape differs from what the policy expects, is an Error
+// naming both.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -25,8 +28,9 @@ struct VTLA_API TrainBatch {
 };
 
 // `augment` null: no augmentation (validation). Single-step observations only (n_obs_steps 1).
+// `first_position`: where the batch's first sample sits in the global batch (a rank's offset).
 VTLA_API TrainBatch make_train_batch(const EpisodeBatch& batch, const std::vector<ObservationKey>& keys,
-                                     const AugmentSpec* augment, uint64_t seed);
+                                     const AugmentSpec* augment, uint64_t seed, int64_t first_position = 0);
 
 // Checks, before any training, that `dataset` (file `path`) feeds every key the policy reads with
 // the shape it expects, and that its actions are A wide. Errors name the file, key and shapes.
