@@ -49,6 +49,9 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# Data-parallel training (sdk/src/train/process_group.cpp): LibTorch's c10d Gloo process group,
+# whose header needs Gloo's (Debian's libgloo-dev); linked privately into libvtla.
+find_package(Gloo CONFIG REQUIRED)
 if(VTLA_WITH_SIM)
   # The simulator parts of libvtla (sdk/src/sim, docs/sim.md): MuJoCo 2.2 and headless EGL.
   find_package(mujoco REQUIRED)

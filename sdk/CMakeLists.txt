@@ -26,6 +26,11 @@ target_link_libraries(vtla PUBLIC vtla::core
 if(VTLA_WITH_SIM)
   target_link_libraries(vtla PRIVATE mujoco::mujoco OpenGL::EGL assimp::assimp)
 endif()
+# c10d's ProcessGroupGloo.hpp compiles only with USE_C10D_GLOO. Debian's Torch config happens to
+# define it for every target using LibTorch; the one file that includes the header asks for it
+# itself (c10d stays behind vtla/train/process_group.hpp's pimpl, so nothing else needs Gloo).
+set_source_files_properties(src/train/process_group.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
+target_link_libraries(vtla PRIVATE gloo)
 install(TARGETS vtla EXPORT VtlaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set(VTLA_HEADER_EXCLUDES)
 if(NOT VTLA_WITH_SIM)

@@ -57,4 +57,17 @@ std::vector<size_t> BatchSampler::slice(const std::vector<size_t>& batch, int ra
   return {batch.begin() + static_cast<std::ptrdiff_t>(begin), batch.begin() + static_cast<std::ptrdiff_t>(end)};
 }
 
+void BatchSampler::check_world(int64_t batch, int world) {
+  if (world < 1) throw Error("train.batch", "the world size must be >= 1 (got " + std::to_string(world) + ")");
+  if (world == 1) return;
+  const int64_t w = world, fits = (batch + w - 1) / w * w;
+  if (batch < w)
+    throw Error("train.batch", "the global batch " + std::to_string(batch) + " is smaller than the " + std::to_string(w) +
+                                   " ranks: each rank needs a share of every batch (--batch " + std::to_string(fits) + ", or fewer ranks)");
+  if (batch % w != 0)
+    throw Error("train.batch", "the global batch " + std::to_string(batch) + " does not divide over " + std::to_string(w) +
+                                   " ranks: each rank takes an equal share of every batch (--batch " + std::to_string(fits) +
+                                   ", or a world size that divides it)");
+}
+
 }  // namespace vtla::train

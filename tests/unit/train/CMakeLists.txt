@@ -12,3 +12,6 @@ if(VTLA_WITH_SIM)
   add_dependencies(test_trainer vtla_cli vtla_plugin_parallel_gripper vtla_plugin_dexterous_hand vtla_plugin_vit
     vtla_plugin_text vtla_plugin_prefix_transformer vtla_plugin_flow_matching)
 endif()
+# Data parallel without a policy: torchrun's environment, the local launcher on shell commands, and
+# the Gloo process group between real ranks (this binary re-launched as 2 ranks on 127.0.0.1).
+vtla_add_test(test_distributed SOURCES test_distributed.cpp LINK vtla::vtla)

@@ -28,6 +28,9 @@ class VTLA_API BatchSampler {
 
   // Rank `rank` of `world`'s part of a global batch: a contiguous slice, sizes differing by at most one.
   static std::vector<size_t> slice(const std::vector<size_t>& batch, int rank, int world);
+  // Data-parallel training needs equal slices: Error unless `world` ranks divide a global batch
+  // of `batch` (so world <= batch), naming both and a batch that would.
+  static void check_world(int64_t batch, int world);
 
  private:
   void shuffle();
