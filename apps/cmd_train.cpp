@@ -1,10 +1,22 @@
 // vtla train: a variant's policy from demonstrations, with the recipe of its `train:` block
-// (docs/training.md). The flags are shorthands for --set train.<key>=<value>.
+// (docs/training.md). The flags are shorthands for --set train.<key>=<value>. With --nproc N it
+// starts N local ranks of the same command (data parallel); started with torchrun's environment
+// (WORLD_SIZE > 1) it is one rank of a job.
+#include <unistd.h>
+
+#include <climits>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
+#include "vtla/core/error.hpp"
+#include "vtla/policy/policy.hpp"
+#include "vtla/train/batch_sampler.hpp"
+#include "vtla/train/launcher.hpp"
+#include "vtla/train/recipe.hpp"
 #include "vtla/train/trainer.hpp"
 
 namespace vtla::cli {
@@ -14,8 +26,54 @@ namespace {
 struct TrainArgs {
   train::TrainOptions options;
   int64_t steps = 0, batch = 0, checkpoint_every = 0, log_every = 0;
+  int nproc = 1;
+  double dist_timeout = 60;
   bool quiet = false;
 };
+
+// This process's command line with `--nproc N` taken out, argv[0] as the executable's path: what
+// each rank runs.
+std::vector<std::string> rank_command_line() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::string> args;
+  for (size_t start = 0; start < all.size();) {
+    const size_t end = all.find('\0', start);
+    args.push_back(all.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  if (args.empty()) throw Error("--nproc", "cannot read this process's command line (/proc/self/cmdline)");
+  char exe[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) args[0] = std::string(exe, static_cast<size_t>(n));
+  std::vector<std::string> out{args[0]};
+  for (size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--nproc") {
+      ++i;  // and its value
+      continue;
+    }
+    if (args[i].rfind("--nproc=", 0) == 0) continue;
+    out.push_back(args[i]);
+  }
+  return out;
+}
+
+// --nproc N: the checks the config alone answers (one error, before any rank starts), then the ranks.
+void launch_ranks(const TrainArgs& a) {
+  const std::string where = "vtla train --nproc " + std::to_string(a.nproc);
+  if (a.options.distributed.enabled())
+    throw Error(where, "this process is already rank " + std::to_string(a.options.distributed.rank) + " of WORLD_SIZE=" +
+                           std::to_string(a.options.distributed.world) + ": start ranks either with --nproc or with torchrun's variables, not both");
+  const ConfigNode config = load_variant(a.options.variant, a.options.scale, a.options.overrides);
+  const train::TrainRecipe recipe =
+      train::TrainRecipe::from_config(config.has("train") ? config.at("train") : ConfigNode::map(config.loc()));
+  train::BatchSampler::check_world(recipe.batch, a.nproc);
+  train::LaunchOptions lo;
+  lo.nproc = a.nproc;
+  lo.where = where;
+  train::launch_local(rank_command_line(), lo);
+}
 
 void run_train(TrainArgs a) {
   auto set = [&](const char* key, int64_t v) {
@@ -25,13 +83,18 @@ void run_train(TrainArgs a) {
   set("batch", a.batch);
   set("checkpoint.every", a.checkpoint_every);
   set("log_every", a.log_every);
+  a.options.distributed = train::distributed_from_environment();
+  a.options.distributed.timeout_s = a.dist_timeout;
+  if (a.nproc > 1) return launch_ranks(a);
+  const bool rank0 = a.options.distributed.rank == 0;  // only rank 0 reports
   ProgressBar bar("steps");
   const train::TrainResult r = train::train(a.options, default_registry(), [&](const train::TrainProgress& p) {
-    if (a.quiet) return;
+    if (a.quiet || !rank0) return;
     char what[160];
     std::snprintf(what, sizeof what, "loss %.4f  lr %.2e  %.1f samples/s", p.loss, p.lr, p.samples_per_s);
     bar.update(static_cast<size_t>(p.step), static_cast<size_t>(p.steps), what);
   });
+  if (!rank0) return;
   if (r.steps == r.first_step)
     std::cout << "nothing to train: the run in " << a.options.out << " already has its " << r.steps << " steps\n";
   else
@@ -54,8 +117,13 @@ void add_train_command(CLI::App& app) {
   c->add_option("--checkpoint-every", a->checkpoint_every, "train.checkpoint.every")->check(CLI::PositiveNumber);
   c->add_option("--log-every", a->log_every, "train.log_every")->check(CLI::PositiveNumber);
   c->add_option("--seed", a->options.seed, "Seed of the split, batch order, augmentation and noise (default 0)");
-  c->add_option("--threads", a->options.threads, "LibTorch / BLAS threads (default: the config's runtime.threads)")
+  c->add_option("--threads", a->options.threads, "LibTorch / BLAS threads (per rank; default: the config's runtime.threads)")
       ->check(CLI::Range(1, 256));
+  c->add_option("--nproc", a->nproc, "Data-parallel ranks to start on this machine (default 1: this process trains alone)")
+      ->check(CLI::Range(1, 1024));
+  c->add_option("--dist-timeout", a->dist_timeout,
+                "Seconds a rank waits in a collective (rendezvous, gradient all-reduce) before the job fails (default 60)")
+      ->check(CLI::PositiveNumber);
   c->add_flag("--random-init", a->options.random_init, "Fresh encoder weights instead of the blocks' init: sources");
   c->add_flag("--resume", a->options.resume, "Continue the run in --out from its newest complete checkpoint");
   c->add_flag("--quiet", a->quiet, "No progress bar");

@@ -5,15 +5,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
 namespace vtla::cli {
 
 // A one-line progress bar on stderr: redrawn in place on a terminal, one line per tenth otherwise.
+// VTLA_PROGRESS_TTY=1 counts as a terminal: `vtla train --nproc` sets it for rank 0, whose stderr
+// it forwards to its own terminal.
 class ProgressBar {
  public:
-  explicit ProgressBar(std::string unit) : unit_(std::move(unit)), tty_(isatty(STDERR_FILENO) != 0), t0_(clock::now()) {}
+  explicit ProgressBar(std::string unit)
+      : unit_(std::move(unit)), tty_(isatty(STDERR_FILENO) != 0 || forced_tty()), t0_(clock::now()) {}
   void update(size_t done, size_t total, const std::string& what) {
     const double s = std::chrono::duration<double>(clock::now() - t0_).count();
     const bool last = done >= total;
@@ -31,6 +35,10 @@ class ProgressBar {
   }
 
  private:
+  static bool forced_tty() {
+    const char* v = std::getenv("VTLA_PROGRESS_TTY");
+    return v && std::string(v) == "1";
+  }
   using clock = std::chrono::steady_clock;
   std::string unit_;
   bool tty_;

@@ -24,6 +24,7 @@
 #include "vtla/train/optimizer.hpp"
 #include "vtla/train/recipe.hpp"
 #include "vtla/train/run_config.hpp"
+#include "train/data_parallel.hpp"
 
 namespace fs = std::filesystem;
 
@@ -143,9 +144,13 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
                 "train.n_obs_steps " + std::to_string(recipe.n_obs_steps) +
                     ": observation history is not fed through the composition yet; train with --set train.n_obs_steps=1");
 
+  // Data parallel: each rank takes an equal slice of every global batch; only rank 0 writes.
+  BatchSampler::check_world(recipe.batch, o.distributed.enabled() ? o.distributed.world : 1);
+  DataParallel dp(o.distributed);
+
   // The run directory: usable, and either new or (with --resume) this same run.
   const RunConfig run = make_run_config(config, train_block, o);
-  prepare_run_dir(o.out, run, o.resume);
+  if (dp.rank0()) prepare_run_dir(o.out, run, o.resume);
 
   PolicyOptions po;
   po.random_init = o.random_init;
@@ -182,6 +187,7 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
     n_val += p.val ? p.val->size() : 0;
     parts.push_back(std::move(p));
   }
+  dp.check_samples(n_train, o.data.front());
   if (n_train < static_cast<size_t>(recipe.batch))
     throw Error(o.data.front(), "the training split has " + std::to_string(n_train) + " samples, fewer than one batch of " +
                                     std::to_string(recipe.batch) + " (more demonstrations, or --batch)");
@@ -198,7 +204,8 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
     for (const auto& [s, n] : ac) stats.count += n;
     policy.set_norm_stats(stats);
   }
-  write_run_record(o.out, run);  // the data fits: from here on the directory holds this run
+  dp.connect(policy);  // every rank's checks passed: join the job, take rank 0's initial weights
+  if (dp.rank0()) write_run_record(o.out, run);  // the data fits: from here on the directory holds this run
 
   // Optimiser, EMA, and where a resume continues from.
   const ParamGroups groups = group_parameters(policy.named_parameters(false), recipe);
@@ -213,6 +220,7 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
       step0 = read_checkpoint(*last, policy, ema.get(), *optimizer);
       result.last_checkpoint = *last;
     }
+    dp.check_same_step(step0);
   }
   result.first_step = result.steps = step0;
   if (step0 >= recipe.steps) return result;
@@ -222,9 +230,10 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
   const int64_t per_epoch = sampler.batches_per_epoch();
   sampler.seek({step0 / per_epoch, step0 % per_epoch});
   const AugmentSpec* augment = recipe.augment.enabled ? &recipe.augment : nullptr;
-  Loader loader([&](int64_t) { return sampler.next(); },
+  Loader loader([&](int64_t) { return dp.local(sampler.next()); },
                 [&](int64_t step, const std::vector<size_t>& idx) {
-                  return make_train_batch(gather(parts, offsets, idx, false), keys, augment, mix(o.seed, static_cast<uint64_t>(step), 1));
+                  return make_train_batch(gather(parts, offsets, idx, false), keys, augment, mix(o.seed, static_cast<uint64_t>(step), 1),
+                                          dp.local_offset(recipe.batch));
                 },
                 step0, static_cast<int>(recipe.loader_workers), static_cast<int>(recipe.prefetch));
 
@@ -257,15 +266,16 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
     const double lr = recipe.schedule.at(step);
     set_learning_rate(*optimizer, lr);
     // Every draw of this step (flow time and noise, dropout) from (seed, step): resume-exact.
-    torch::manual_seed(mix(o.seed, static_cast<uint64_t>(step), 4));
-    gen.set_current_seed(mix(o.seed, static_cast<uint64_t>(step), 5));
+    torch::manual_seed(dp.rank_seed(mix(o.seed, static_cast<uint64_t>(step), 4)));
+    gen.set_current_seed(dp.rank_seed(mix(o.seed, static_cast<uint64_t>(step), 5)));
     optimizer->zero_grad();
     torch::Tensor loss = policy.loss(batch.obs, batch.actions, gen);
-    const double loss_value = loss.item<double>();
+    const double loss_value = dp.mean(loss.item<double>(), step);  // the global batch's loss
     if (!std::isfinite(loss_value))
       throw Error("vtla train", "the loss is " + std::to_string(loss_value) + " at step " + std::to_string(step) +
                                     " (checkpoints up to the last one are kept; lower the learning rate?)");
     loss.backward();
+    dp.average_gradients(groups.trainable(), step);  // clipping sees the global batch's gradient
     const double grad_norm = clip_grad_norm(groups.trainable(), recipe.clip_grad_norm);
     if (!std::isfinite(grad_norm))
       throw Error("vtla train", "a gradient is not finite at step " + std::to_string(step) + " (loss " + std::to_string(loss_value) + ")");
@@ -280,12 +290,14 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
     pr.step = done, pr.steps = recipe.steps, pr.loss = loss_value, pr.lr = lr;
     pr.samples_per_s = window_s > 0 ? static_cast<double>(window_steps * recipe.batch) / window_s : 0;
     double val_loss = -1;
-    if (!val_batches.empty() && done % recipe.val_every == 0) {
+    const bool validating = !val_batches.empty() && done % recipe.val_every == 0;
+    const bool checkpointing = done % recipe.checkpoint_every == 0 || done == recipe.steps;
+    if (validating && dp.rank0()) {
       policy.train(false);
       val_loss = validate();
       policy.train(true);
     }
-    if (done % recipe.log_every == 0 || done == recipe.steps || val_loss >= 0) {
+    if (dp.rank0() && (done % recipe.log_every == 0 || done == recipe.steps || val_loss >= 0)) {
       MetricsRow row;
       row.step = done, row.epoch = step / per_epoch, row.loss = loss_value, row.val_loss = val_loss, row.lr = lr;
       row.grad_norm = grad_norm, row.samples_per_s = pr.samples_per_s;
@@ -294,11 +306,12 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
       log.plot((fs::path(o.out) / "loss.png").string());
       window_s = window_wait = 0, window_steps = 0;
     }
-    if (done % recipe.checkpoint_every == 0 || done == recipe.steps) {
+    if (checkpointing && dp.rank0()) {
       result.last_checkpoint = write_checkpoint(o.out, done, policy, ema.get(), *optimizer, recipe.keep_checkpoints);
       pr.event = "checkpoint " + result.last_checkpoint;
     }
-    if (on_progress) on_progress(pr);
+    if (validating || checkpointing) dp.rank0_done(validating ? "validation" : "a checkpoint", done);
+    if (on_progress && dp.rank0()) on_progress(pr);
   }
   result.wall_s = seconds_since(t_start);
   return result;

@@ -15,3 +15,10 @@ endif()
 # Data parallel without a policy: torchrun's environment, the local launcher on shell commands, and
 # the Gloo process group between real ranks (this binary re-launched as 2 ranks on 127.0.0.1).
 vtla_add_test(test_distributed SOURCES test_distributed.cpp LINK vtla::vtla)
+# `vtla train` as a 2-rank job on recorded demonstrations: the 1-process losses within 1e-5 through
+# --nproc and through torchrun's variables, exact resume, a killed rank, bad input.
+if(VTLA_WITH_SIM)
+  vtla_add_test(test_trainer_distributed SOURCES test_trainer_distributed.cpp LINK vtla::vtla)
+  add_dependencies(test_trainer_distributed vtla_cli vtla_plugin_parallel_gripper vtla_plugin_resnet vtla_plugin_state
+    vtla_plugin_concat vtla_plugin_regression)
+endif()

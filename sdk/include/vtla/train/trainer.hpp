@@ -5,13 +5,17 @@
 // recipe's optimiser, schedule, clipping, EMA and augmentation, logs metrics.csv and a loss
 // curve, validates, and writes atomic checkpoints that `resume` continues exactly: every random
 // draw and the batch order are functions of (seed, step), so a resumed run repeats the losses and
-// weights of an uninterrupted one bit for bit at one thread.
+// weights of an uninterrupted one bit for bit at one thread. With `distributed` set (torchrun's
+// environment, `vtla train --nproc N`) the process is one rank of a data-parallel job: it trains
+// on its slice of every global batch with gradients averaged over the ranks, and only rank 0
+// writes into the run directory.
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "vtla/export.hpp"
+#include "vtla/train/dist_env.hpp"
 
 namespace vtla {
 class PluginRegistry;
@@ -29,6 +33,7 @@ struct VTLA_API TrainOptions {
   int threads = 0;                     // 0 = the config's runtime.threads
   bool random_init = false;            // fresh encoder weights instead of the `init:` sources
   bool resume = false;
+  DistributedOptions distributed;      // world 1: a single process
 };
 
 // What the trainer reports as it goes (the CLI's progress bar).
