@@ -48,18 +48,6 @@ struct RolloutArgs {
   int media_episodes = 3;
 };
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  size_t b = 0;
-  while (b <= s.size()) {
-    size_t e = s.find(',', b);
-    if (e == std::string::npos) e = s.size();
-    if (e > b) out.push_back(s.substr(b, e - b));
-    b = e + 1;
-  }
-  return out;
-}
-
 // A variant config (composed, --random-init or its init: sources) or a checkpoint directory, as
 // `vtla act` loads them; --weights loads a checkpoint's weights and norm stats on top.
 std::shared_ptr<Policy> load_policy(const RolloutArgs& a) {
@@ -109,7 +97,7 @@ void rollout(const RolloutArgs& a) {
     objects = task.object_names(false);
     for (const auto& o : task.object_names(true)) objects.push_back(o);
   } else {
-    for (const auto& o : split(a.objects)) objects.push_back(task.object(o).name);
+    for (const auto& o : split_list(a.objects)) objects.push_back(task.object(o).name);
   }
   const int hw = std::max(1u, std::thread::hardware_concurrency());
   // The scripted expert is cheap to copy per worker; a learned policy is loaded once per worker and

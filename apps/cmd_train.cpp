@@ -45,12 +45,7 @@ struct TrainArgs {
 double evaluate_checkpoint(const TrainArgs& a, const std::string& checkpoint, int64_t step) {
   tasks::RolloutSpec spec;
   spec.task = a.eval_task;
-  for (size_t b = 0; b < a.eval_objects.size();) {
-    size_t e = a.eval_objects.find(',', b);
-    if (e == std::string::npos) e = a.eval_objects.size();
-    if (e > b) spec.objects.push_back(a.eval_objects.substr(b, e - b));
-    b = e + 1;
-  }
+  spec.objects = split_list(a.eval_objects);
   spec.episodes = a.eval_episodes;
   spec.seed = a.options.seed;
   spec.workers = a.eval_workers;

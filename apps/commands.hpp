@@ -34,5 +34,7 @@ void add_eval_command(CLI::App& app);      // cmd_eval.cpp
 PluginRegistry& default_registry();
 // Parses "a,b,c" into numbers; `what` names the option in the error.
 std::vector<double> parse_number_list(const std::string& text, const std::string& what);
+// Splits "a,b,c" at commas, dropping empty items ("a,,b" -> a, b).
+std::vector<std::string> split_list(const std::string& text);
 
 }  // namespace vtla::cli

@@ -17,6 +17,18 @@ PluginRegistry& default_registry() {
   return *registry;
 }
 
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  size_t b = 0;
+  while (b <= text.size()) {
+    size_t e = text.find(',', b);
+    if (e == std::string::npos) e = text.size();
+    if (e > b) out.push_back(text.substr(b, e - b));
+    b = e + 1;
+  }
+  return out;
+}
+
 std::vector<double> parse_number_list(const std::string& text, const std::string& what) {
   std::vector<double> out;
   size_t start = 0;

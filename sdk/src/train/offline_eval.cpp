@@ -75,6 +75,8 @@ OfflineEvalResult evaluate_offline(Policy& policy, const OfflineEvalOptions& o,
   const int64_t H = policy.horizon(), A = policy.action_dim();
   const torch::Tensor mean = torch::tensor(std::vector<double>(stats.actions.mean.begin(), stats.actions.mean.end()), torch::kFloat64);
   const torch::Tensor std = torch::tensor(std::vector<double>(stats.actions.std.begin(), stats.actions.std.end()), torch::kFloat64) + kStdEps;
+  Eigen::Array<double, 1, Eigen::Dynamic> std_row(A);  // the same z-score divisor, for the normalised MSE
+  for (int64_t j = 0; j < A; ++j) std_row(j) = static_cast<double>(stats.actions.std[static_cast<size_t>(j)]) + kStdEps;
   policy.train(false);
 
   OfflineEvalResult result;
@@ -132,11 +134,13 @@ OfflineEvalResult evaluate_offline(Policy& policy, const OfflineEvalOptions& o,
         s.object = object, s.dims = A;
         s.add_demo(o.data[f] + ":" + demo);
         all.add_demo(o.data[f] + ":" + demo);
-        const torch::Tensor p = predicted[static_cast<int64_t>(k)], d = demonstrated[static_cast<int64_t>(k)];
-        const torch::Tensor err = (p - d).pow(2), err_norm = ((p - d) / std).pow(2);
+        // Scored on the CPU in Eigen: one conversion per chunk, no per-element tensor reads.
+        const Eigen::MatrixXd P = rows_of(predicted[static_cast<int64_t>(k)]), D = rows_of(demonstrated[static_cast<int64_t>(k)]);
+        const Eigen::ArrayXXd diff = (P - D).array();
+        const Eigen::ArrayXXd err = diff.square(), err_norm = (diff.rowwise() / std_row).square();
         const RobotState rs = robot_state_from_q(*effector, ep.robot_q.data.data() + t * ep.robot_q.row_size(), ep.robot_q.row_size());
-        const std::vector<EffectorCommand> pc = effector->decode_poses(rows_of(p), rs);
-        const std::vector<EffectorCommand> dc = effector->decode_poses(rows_of(d), rs);
+        const std::vector<EffectorCommand> pc = effector->decode_poses(P, rs);
+        const std::vector<EffectorCommand> dc = effector->decode_poses(D, rs);
         // Plot the first demo of each object.
         OfflineTrajectory* traj = nullptr;
         auto it = plotted.find(object);
@@ -154,17 +158,17 @@ OfflineEvalResult evaluate_offline(Policy& policy, const OfflineEvalOptions& o,
         const int64_t valid = std::min<int64_t>(H, ep.length() - t);  // steps past the end are padding
         for (Sums* acc : {&s, &all}) {
           ++acc->chunks, ++acc->first;
-          acc->se_first += err[0].sum().item<double>();
+          acc->se_first += err.row(0).sum();
         }
         for (int64_t h = 0; h < valid; ++h) {
-          const double se = err[h].sum().item<double>(), sn = err_norm[h].sum().item<double>();
+          const double se = err.row(h).sum(), sn = err_norm.row(h).sum();
           const auto pp = point_of(pc[static_cast<size_t>(h)]), dp = point_of(dc[static_cast<size_t>(h)]);
           const double dpos = std::sqrt((pp[0] - dp[0]) * (pp[0] - dp[0]) + (pp[1] - dp[1]) * (pp[1] - dp[1]) + (pp[2] - dp[2]) * (pp[2] - dp[2]));
           for (Sums* acc : {&s, &all}) {
             ++acc->steps;
             acc->se += se, acc->se_norm += sn, acc->pos += dpos, acc->grip += std::abs(pp[3] - dp[3]);
           }
-          for (int64_t j = 0; j < A; ++j) result.dim_mse[static_cast<size_t>(j)] += err[h][j].item<double>();
+          for (int64_t j = 0; j < A; ++j) result.dim_mse[static_cast<size_t>(j)] += err(h, j);
           if (traj) traj->chunks.back().predicted.push_back(pp);
         }
         // The demonstrated absolute targets along the demo, from the chunks' steps (gaps stay NaN
