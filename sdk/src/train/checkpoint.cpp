@@ -113,13 +113,10 @@ std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& p
 }
 
 std::optional<std::string> latest_checkpoint(const std::string& run_dir) {
+  // The highest complete step directory, not `last`: a writer killed between renaming its step
+  // into place and re-pointing `last` leaves `last` one checkpoint behind a complete newer one.
   const fs::path root = fs::path(run_dir) / "checkpoints";
   std::error_code ec;
-  const fs::path last = root / "last";
-  if (fs::is_symlink(last, ec)) {
-    const fs::path target = root / fs::read_symlink(last, ec);
-    if (!ec && complete(target)) return target.string();
-  }
   std::vector<int64_t> steps;
   for (const auto& entry : fs::directory_iterator(root, ec)) {
     const std::string n = entry.path().filename().string();

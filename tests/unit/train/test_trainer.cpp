@@ -107,6 +107,12 @@ TEST_F(Trainer, ResumeIsExact) {
   Policy p = Policy::load((dir_ / "whole/checkpoints/last").string(), test::registry());
   EXPECT_TRUE(p.norm_stats().has_value());
   EXPECT_EQ(latest_checkpoint((dir_ / "whole").string()).value(), (dir_ / "whole/checkpoints/12").string());
+  // A writer killed between renaming step 12 into place and re-pointing `last` leaves `last` at 9:
+  // the newest complete step still wins (resuming from 9 would redo, and lose, step 12).
+  const fs::path link = dir_ / "whole/checkpoints/last";
+  fs::remove(link);
+  fs::create_directory_symlink("9", link);
+  EXPECT_EQ(latest_checkpoint((dir_ / "whole").string()).value(), (dir_ / "whole/checkpoints/12").string());
   // Checkpoints every 3 steps, the newest 2 kept: 9 and 12.
   EXPECT_TRUE(fs::exists(dir_ / "whole/checkpoints/9"));
   EXPECT_FALSE(fs::exists(dir_ / "whole/checkpoints/6"));
@@ -221,7 +227,7 @@ TEST_F(Trainer, KillNineDuringCheckpointWritesKeepsTheNewestCompleteOne) {
   for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
   args.insert(args.end(), {"--set", "train.steps=100000"});
   std::mt19937 rng(20);
-  std::uniform_int_distribution<int> delay_ms(0, 100), write_us(0, 8000);
+  std::uniform_int_distribution<int> delay_ms(0, 100), write_us(0, 3000);
   auto writing = [&] {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(run / "checkpoints", ec))
@@ -235,10 +241,13 @@ TEST_F(Trainer, KillNineDuringCheckpointWritesKeepsTheNewestCompleteOne) {
     if (kill > 0) a.push_back("--resume");
     const pid_t pid = spawn_train(a);
     ASSERT_GT(pid, 0);
-    // Wait for this process's first new checkpoint (the previous kill's newest + 1).
-    const fs::path first = run / "checkpoints" / std::to_string(newest + 1);
-    for (int i = 0; i < 3000 && !fs::exists(first); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    ASSERT_TRUE(fs::exists(first)) << "kill " << kill << ": the resumed run never wrote step " << newest + 1;
+    // Wait for this process's first new complete checkpoint (past the previous kill's newest).
+    auto newest_step = [&]() -> int64_t {
+      const auto l = latest_checkpoint(run.string());
+      return l ? std::stoll(fs::path(*l).filename().string()) : 0;
+    };
+    for (int i = 0; i < 3000 && newest_step() <= newest; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_GT(newest_step(), newest) << "kill " << kill << ": the resumed run never wrote step " << newest + 1;
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     for (int i = 0; i < 200000 && !writing(); ++i) std::this_thread::sleep_for(std::chrono::microseconds(50));
     std::this_thread::sleep_for(std::chrono::microseconds(write_us(rng)));

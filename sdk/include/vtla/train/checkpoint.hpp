@@ -23,8 +23,8 @@ namespace vtla::train {
 VTLA_API std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& policy, const Ema* ema,
                                       torch::optim::Optimizer& optimizer, int64_t keep);
 
-// The newest complete checkpoint directory of a run (via `last`, else the highest complete step
-// directory), or nullopt when there is none.
+// The newest complete checkpoint directory of a run (its highest complete step directory; `last`
+// may lag it by one after a kill), or nullopt when there is none.
 VTLA_API std::optional<std::string> latest_checkpoint(const std::string& run_dir);
 
 // Removes what killed writers left in RUN_DIR/checkpoints: `.tmp-<step>-<pid>` directories and
