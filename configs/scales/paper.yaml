@@ -111,21 +111,24 @@ presets:
   dp_fusion:
     type: fusion.concat
     widths: [64, 10]
-    lengths: [2, 1]   # 138
+    lengths: [2, 1]   # 138 per step, x 2 observation steps = 276
+    history: 2
   dp_fusion_tactile:
     type: fusion.concat
     widths: [64, 10, 64]
-    lengths: [2, 1, 1]
+    lengths: [2, 1, 1]   # 202 x 2 = 404
+    history: 2
   dp_head:
     type: action_head.diffusion
     horizon: 64
     action_dim: 10
-    global_cond_dim: 138
+    global_cond_dim: 276
   dp_head_tactile:
     preset: dp_head
-    global_cond_dim: 202
+    global_cond_dim: 404
   dp_observation:
     preset: gripper_observation
+    history: 2        # Diffusion Policy's observation steps: t-1 and t
   # --- training recipes (docs/training.md) --------------------------------------------------
   # The paper's appendix: the pi0 family fine-tuned with openpi's recipe (AdamW b1 0.9, b2 0.95,
   # eps 1e-8, wd 1e-10 on every parameter; global-norm clip 1.0; warmup 1K from peak / 1001 to

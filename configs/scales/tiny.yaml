@@ -119,27 +119,30 @@ presets:
     group_size: 8
     num_keypoints: 16
     out_width: 32
-  dp_fusion:
+  dp_fusion:          # Diffusion Policy's 2 observation steps (dp_observation.history)
     type: fusion.concat
     widths: [32, 10]
-    lengths: [2, 1]   # 2 cameras x 32 + state 10 = 74
+    lengths: [2, 1]   # per step: 2 cameras x 32 + state 10 = 74; x 2 steps = 148
+    history: 2
   dp_fusion_tactile:
     type: fusion.concat
     widths: [32, 10, 32]
-    lengths: [2, 1, 1]
+    lengths: [2, 1, 1]   # (74 + 32) x 2 = 212
+    history: 2
   dp_head:
     type: action_head.diffusion
     horizon: 16
     action_dim: 10
-    global_cond_dim: 74
+    global_cond_dim: 148
     down_dims: [32, 64, 128]
     diffusion_step_embed_dim: 32
   dp_head_tactile:
     preset: dp_head
-    global_cond_dim: 106
+    global_cond_dim: 212
   dp_observation:     # the ResNet's spatial softmax needs >= 64 px (32 px leaves a 1x1 map at layer4)
     cameras: [images/base, images/wrist]
     image_size: 64
+    history: 2        # Diffusion Policy's observation steps: t-1 and t
     tactile:
       - {key: tactile/gripper, layout: ../sensors/paxini_gripper.yaml, size: 64, mode: fixed}
     prompt: pick up the short can and move it to the plate

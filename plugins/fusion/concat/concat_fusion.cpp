@@ -1,7 +1,9 @@
 // fusion.concat: Diffusion Policy's global conditioning. Each token group is flattened (fixed-length
 // groups: cameras, state) or masked-mean-pooled (variable-length groups: text), and the results are
 // concatenated into Context.global [B,C]. The expected group shapes are config, so C is known before
-// any data is seen and a composer can check it against the head's global_cond_dim.
+// any data is seen and a composer can check it against the head's global_cond_dim. With an
+// observation history of T steps the Policy hands T x the groups, step-major (all groups of the
+// oldest step first), and C is T times one step's width: Diffusion Policy's [B, T * features].
 #include <string>
 #include <vector>
 
@@ -23,6 +25,7 @@ class ConcatFusion : public vtla::Fusion {
     widths_ = cfg.at("widths").as_int_list();
     lengths_ = cfg.at("lengths").as_int_list();
     std::vector<std::string> pool = cfg.at("pool").as_string_list();
+    history_ = cfg.at("history").as_int();
     const size_t n = widths_.size();
     if (n == 0) throw Error(cfg.at("widths").loc().str(), "widths: at least one group");
     if (lengths_.empty()) lengths_.assign(n, 1);
@@ -39,26 +42,30 @@ class ConcatFusion : public vtla::Fusion {
       mean_.push_back(pool[i] == "mean");
       width_ += mean_[i] ? widths_[i] : widths_[i] * lengths_[i];
     }
+    width_ *= history_;
   }
 
   int64_t width() const override { return width_; }
 
   vtla::Context fuse(const std::vector<vtla::Tokens>& groups) override {
-    if (groups.size() != widths_.size()) {
+    const size_t n = widths_.size();
+    if (groups.size() != n * static_cast<size_t>(history_)) {
       std::string names;
       for (const auto& g : groups) names += (names.empty() ? "" : ", ") + g.source;
-      throw Error(kType, "expected " + std::to_string(widths_.size()) + " token groups, got " +
-                             std::to_string(groups.size()) + " (" + names + ")");
+      throw Error(kType, "expected " + std::to_string(n) + " token groups" +
+                             (history_ > 1 ? " x " + std::to_string(history_) + " observation steps" : std::string()) +
+                             ", got " + std::to_string(groups.size()) + " (" + names + ")");
     }
     std::vector<torch::Tensor> parts;
-    for (size_t i = 0; i < groups.size(); ++i) {
-      const vtla::Tokens& g = groups[i];
+    for (size_t j = 0; j < groups.size(); ++j) {
+      const size_t i = j % n;  // the group's place within its step
+      const vtla::Tokens& g = groups[j];
       g.check();
       const std::string expected = "[B," + (mean_[i] ? std::string("N") : std::to_string(lengths_[i])) + "," +
                                    std::to_string(widths_[i]) + "]";
       if (g.width() != widths_[i] || (!mean_[i] && g.length() != lengths_[i]) ||
           (!parts.empty() && g.batch() != parts[0].size(0)))
-        throw Error(kType, "group " + std::to_string(i) + " ('" + g.source + "'): expected " + expected + ", got " +
+        throw Error(kType, "group " + std::to_string(j) + " ('" + g.source + "'): expected " + expected + ", got " +
                                vtla::shape_string(vtla::shape_of(g.x)));
       torch::Tensor valid = g.valid.defined() ? g.valid.to(g.x.dtype()).unsqueeze(-1) : torch::ones_like(g.x.narrow(2, 0, 1));
       torch::Tensor x = g.x * valid;  // invalid tokens (a missing camera, padding) contribute zeros
@@ -75,6 +82,7 @@ class ConcatFusion : public vtla::Fusion {
  private:
   std::vector<int64_t> widths_, lengths_;
   std::vector<bool> mean_;
+  int64_t history_ = 1;
   int64_t width_ = 0;
 };
 
@@ -84,6 +92,8 @@ constexpr VtlaParamSpec kParams[] = {
         .doc("token count N of each flattened group (ignored for mean groups); empty = 1 per group"),
     vtla::Param("pool", "string_list").def("[]")
         .doc("per group: flatten (N*D features, fixed N) or mean (masked mean over tokens, D features); empty = all flatten"),
+    vtla::Param("history", "int").def("1").min(1).max(16)
+        .doc("observation steps (= policy.observation.history): the groups come once per step, C = steps x one step's width"),
 };
 
 const VtlaFactory kFactories[] = {

@@ -243,12 +243,17 @@ FlopReport build_report(const ConfigNode& checked, int steps, bool use_cache) {
   Model model(r);
   const ConfigNode& policy = checked.at("policy");
 
+  // An observation history of T steps runs every encoder over each step.
+  const ConfigNode* observation = policy.find("observation");
+  const ConfigNode* history = observation && observation->is_map() ? observation->find("history") : nullptr;
+  const int64_t T = history ? history->as_int() : 1;
   const ConfigNode* encoders = policy.find("encoders");
   for (size_t i = 0; encoders && i < encoders->size(); ++i) {
     const std::string path = "policy.encoders." + std::to_string(i);
     Count c = model.encoder((*encoders)[i], path);
-    r.modules.push_back({path, (*encoders)[i].at("type").as_string(), c.flops, c.tokens, 1, c.detail});
-    r.prefix_tokens += c.tokens;
+    const std::string detail = T > 1 ? num(T) + " observation steps x " + c.detail : c.detail;
+    r.modules.push_back({path, (*encoders)[i].at("type").as_string(), T * c.flops, T * c.tokens, T, detail});
+    r.prefix_tokens += T * c.tokens;
   }
   const int64_t N = r.prefix_tokens;
   const bool lower_bound_prefix = !r.unmodelled.empty();

@@ -18,6 +18,8 @@ constexpr VtlaParamSpec kObservation[] = {
     Param("image_size", "int").def("224").min(8).doc("camera images are S x S"),
     Param("tactile", "any").def("[]").doc("tactile groups: {key, layout, size, mode}"),
     Param("prompt", "string").def("\"\"").doc("the prompt example observations carry"),
+    Param("history", "int").def("1").min(1).max(16)
+        .doc("observation steps per sample (Diffusion Policy: 2): > 1 feeds [B,T,...] tensors, oldest first"),
 };
 
 constexpr VtlaParamSpec kTactileGroup[] = {
@@ -43,6 +45,7 @@ ObservationSpec ObservationSpec::from_config(const ConfigNode& block) {
   s.cameras_ = c.at("cameras").as_string_list();
   s.image_size_ = c.at("image_size").as_int();
   s.prompt_ = c.at("prompt").as_string();
+  s.history_ = c.at("history").as_int();
   const ConfigNode& groups = c.at("tactile");
   s.tactile_block_ = groups;
   if (!groups.is_sequence() && !groups.is_null())

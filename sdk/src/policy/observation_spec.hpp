@@ -1,7 +1,8 @@
 #pragma once
 // The `policy.observation` block: which cameras (uint8 [B,S,S,3] or float [B,3,S,S]), which
 // tactile groups (raw taxel forces [B,n,3] in newtons, handed to each encoder in the form it reads:
-// rendered here into tactile images, or checked and passed on as forces), the default prompt.
+// rendered here into tactile images, or checked and passed on as forces), the default prompt, and
+// the observation history (how many consecutive steps one sample holds; Diffusion Policy: 2).
 // Internal to libvtla.
 #include <algorithm>
 #include <map>
@@ -60,6 +61,7 @@ class ObservationSpec {
   const std::vector<TactileGroup>& tactile() const { return tactile_; }
   int64_t image_size() const { return image_size_; }
   const std::string& default_prompt() const { return prompt_; }
+  int64_t history() const { return history_; }
 
   // Checks every expected key is present with a batch-consistent shape; a group read as forces
   // must be finite forces [B,n,3] (n = its layout's taxels); for a group read as an image, raw
@@ -75,6 +77,7 @@ class ObservationSpec {
   std::vector<TactileGroup> tactile_;
   ConfigNode tactile_block_;
   std::string prompt_;
+  int64_t history_ = 1;
 };
 
 // Raw forces [B,n,3] -> tactile images [B,3,S,S] float in [-1,1] (the paper's recipe, per element).

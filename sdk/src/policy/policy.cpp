@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
@@ -45,6 +46,49 @@ std::string stage_name(const Composition& c, const std::string& kind, size_t ind
   for (const ModuleInfo& m : c.modules())
     if (m.kind == kind && seen++ == index) return kind + (kind == "encoder" ? "." + std::to_string(index) : "") + " " + m.type;
   return kind;
+}
+
+// A history observation's [B,T,...] tensors as [B*T,...] (prompts and image masks repeated per
+// step), so the encoders see each step as one batch element.
+Observation flatten_history(const Observation& raw, int64_t T) {
+  Observation out;
+  int64_t batch = -1;
+  auto flat = [&](const std::string& key, const torch::Tensor& t) -> torch::Tensor {
+    if (!t.defined()) return t;
+    if (t.dim() < 2 || t.size(1) != T)
+      throw Error("observation", "'" + key + "': the policy reads " + std::to_string(T) +
+                                     " observation steps (policy.observation.history), so [B," + std::to_string(T) +
+                                     ",...] oldest first; got " + shape_string(shape_of(t)));
+    if (batch < 0) batch = t.size(0);
+    else if (t.size(0) != batch)
+      throw Error("observation", "'" + key + "' has batch " + std::to_string(t.size(0)) + ", other keys have " + std::to_string(batch));
+    std::vector<int64_t> shape = {t.size(0) * T};
+    shape.insert(shape.end(), t.sizes().begin() + 2, t.sizes().end());
+    return t.reshape(shape);
+  };
+  for (const auto& [k, v] : raw.images) out.images[k] = flat(k, v);
+  for (const auto& [k, v] : raw.tactile) out.tactile[k] = flat(k, v);
+  out.state = flat("state", raw.state);
+  for (const auto& [k, m] : raw.image_masks) out.image_masks[k] = m.repeat_interleave(T);
+  for (const std::string& p : raw.prompt) out.prompt.insert(out.prompt.end(), static_cast<size_t>(T), p);
+  return out;
+}
+
+// Encoder outputs over [B*T] elements -> one group per (step, encoder), step-major, oldest first:
+// what a fusion taking T steps reads (Diffusion Policy's order: all features of step 0, then 1).
+std::vector<Tokens> groups_by_step(const std::vector<Tokens>& groups, int64_t T) {
+  std::vector<Tokens> out;
+  for (int64_t t = 0; t < T; ++t)
+    for (const Tokens& g : groups) {
+      const int64_t B = g.batch() / T, L = g.length(), W = g.width();
+      Tokens s;
+      s.x = g.x.reshape({B, T, L, W}).select(1, t);
+      if (g.valid.defined()) s.valid = g.valid.reshape({B, T, L}).select(1, t);
+      s.ar = g.ar;
+      s.source = g.source + " (step t-" + std::to_string(T - 1 - t) + ")";
+      out.push_back(std::move(s));
+    }
+  return out;
 }
 
 // Loads every recorded `init:` source into its module.
@@ -130,6 +174,17 @@ Policy Policy::from_node(const ConfigNode& config, PluginRegistry& registry, con
     impl->forces_keys.push_back(std::move(forces));
   }
   impl->spec.restrict_to(reads);
+  {
+    // The fusion must be built for the observation history (its input width depends on it).
+    const ConfigNode& fusion = policy.at("fusion");
+    const int64_t T = impl->spec.history();
+    const int64_t takes = fusion.has("history") ? fusion.at("history").as_int() : 1;
+    if (takes != T)
+      throw Error(fusion.loc().str() + ": policy.fusion (" + fusion.at("type").as_string() + ") takes " + std::to_string(takes) +
+                  " observation step(s) but policy.observation.history is " + std::to_string(T) +
+                  (fusion.has("history") ? "; set both to the same value (and size the head's conditioning for it)"
+                                         : ": this fusion has no history key (fusion.concat has one)"));
+  }
   const ConfigNode& head = policy.at("action_head");
   impl->head_state_dim = head.get_int("state_dim", -1);
   impl->meta = options.meta;
@@ -151,6 +206,7 @@ const ConfigNode& Policy::config() const { return impl_->config; }
 int64_t Policy::action_dim() const { return impl_->composition.end_effector()->action_space().dim; }
 int64_t Policy::state_dim() const { return impl_->composition.end_effector()->state_dim(); }
 int64_t Policy::horizon() const { return impl_->composition.action_head()->horizon(); }
+int64_t Policy::history() const { return impl_->spec.history(); }
 const std::optional<NormStats>& Policy::norm_stats() const { return impl_->stats; }
 
 void Policy::set_norm_stats(const NormStats& stats) {
@@ -181,7 +237,17 @@ Observation Policy::example_observation(int64_t batch, uint64_t seed, std::vecto
   o.state = state;
   std::string prompt = impl_->spec.default_prompt().empty() ? "pick up the object" : impl_->spec.default_prompt();
   o.prompt.assign(static_cast<size_t>(batch), prompt);
-  return o;
+  if (history() == 1) return o;
+  // T steps of a robot standing still: other images and forces at each step, the same state.
+  std::vector<Observation> steps;
+  for (int64_t t = 0; t + 1 < history(); ++t) {
+    Observation step = impl_->spec.example(batch, seed + 0x9E3779B9ULL * static_cast<uint64_t>(t + 1));
+    step.state = o.state;
+    step.prompt = o.prompt;
+    steps.push_back(std::move(step));
+  }
+  steps.push_back(std::move(o));
+  return stack_history(steps);
 }
 
 torch::Tensor Policy::Impl::normalised_state(const Observation& obs, int64_t ee_state) const {
@@ -218,7 +284,9 @@ Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool
                                std::vector<StageTime>* timings) {
   if (meta) throw Error("policy", "built on the meta device for inspection; compose without meta to run it");
   StageClock clock(timings);
-  const detail::PreparedObservation obs = prepared(raw, state);
+  const int64_t T = spec.history();
+  const detail::PreparedObservation obs = prepared(T > 1 ? flatten_history(raw, T) : raw, state);
+  if (T > 1 && state.defined()) state = state.reshape({-1, T, state.size(1)}).select(1, T - 1);  // the head's: the newest
   clock.mark("prepare");
   std::vector<Tokens> groups;
   const auto& encoders = composition.encoders();
@@ -229,6 +297,7 @@ Context Policy::Impl::context(const Observation& raw, torch::Tensor& state, bool
     groups.push_back(std::move(t));
     if (timings) clock.mark(stage_name(composition, "encoder", i));
   }
+  if (T > 1) groups = groups_by_step(groups, T);
   Context ctx = composition.fusion()->fuse(groups);
   if (timings) clock.mark(stage_name(composition, "fusion", 0));
   if (!use_cache) {
@@ -380,6 +449,34 @@ std::vector<std::pair<std::string, torch::Tensor>> Policy::named_parameters(bool
 
 void Policy::train(bool on) {
   for (const auto& [prefix, m] : impl_->modules()) m->train(on);
+}
+
+Observation stack_history(const std::vector<Observation>& steps) {
+  if (steps.empty()) throw Error("stack_history", "no observation steps");
+  const Observation& newest = steps.back();
+  auto stack = [&](const std::string& key, const std::function<const torch::Tensor*(const Observation&)>& get) {
+    std::vector<torch::Tensor> ts;
+    for (size_t i = 0; i < steps.size(); ++i) {
+      const torch::Tensor* t = get(steps[i]);
+      if (!t || !t->defined()) throw Error("stack_history", "step " + std::to_string(i) + " lacks '" + key + "'");
+      if (!ts.empty() && t->sizes() != ts.front().sizes())
+        throw Error("stack_history", "'" + key + "' is " + shape_string(shape_of(*t)) + " at step " + std::to_string(i) +
+                                         " but " + shape_string(shape_of(ts.front())) + " at step 0");
+      ts.push_back(*t);
+    }
+    return torch::stack(ts, 1);
+  };
+  auto in = [](const std::map<std::string, torch::Tensor>& m, const std::string& k) -> const torch::Tensor* {
+    const auto it = m.find(k);
+    return it == m.end() ? nullptr : &it->second;
+  };
+  Observation out;
+  for (const auto& [k, v] : newest.images) out.images[k] = stack(k, [&](const Observation& o) { return in(o.images, k); });
+  for (const auto& [k, v] : newest.tactile) out.tactile[k] = stack(k, [&](const Observation& o) { return in(o.tactile, k); });
+  if (newest.state.defined()) out.state = stack("state", [](const Observation& o) { return &o.state; });
+  out.image_masks = newest.image_masks;
+  out.prompt = newest.prompt;
+  return out;
 }
 
 }  // namespace vtla

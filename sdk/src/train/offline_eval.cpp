@@ -94,7 +94,7 @@ OfflineEvalResult evaluate_offline(Policy& policy, const OfflineEvalOptions& o,
   size_t total = 0;
   for (const std::string& path : o.data) {
     EpisodeDatasetOptions dopt;
-    dopt.n_obs_steps = 1;
+    dopt.n_obs_steps = policy.history();
     dopt.horizon = H;
     dopt.effector = effector;
     std::vector<std::string> demos = EpisodeReader(path).demos();

@@ -14,7 +14,8 @@ namespace {
 constexpr VtlaParamSpec kTrain[] = {
     Param("steps", "int").def("1000").min(1).doc("optimiser steps"),
     Param("batch", "int").def("32").min(1).doc("global batch, split over the ranks"),
-    Param("n_obs_steps", "int").def("1").min(1).max(16).doc("observation history (Diffusion Policy: 2)"),
+    Param("n_obs_steps", "int").def("0").min(0).max(16)
+        .doc("observation steps per sample (Diffusion Policy: 2); 0 = the policy's policy.observation.history, which any other value must equal"),
     Param("optimizer", "map").def("{}").doc("type, betas, eps, weight_decay, no_decay"),
     Param("schedule", "map").def("{}").doc("type, peak_lr, warmup_steps, decay_steps, final_lr"),
     Param("clip_grad_norm", "float").def("1.0").min(0).doc("global gradient-norm clip; 0 = none"),

@@ -52,9 +52,11 @@ std::string what_it_has(const EpisodeBatch& b) {
 TrainBatch make_train_batch(const EpisodeBatch& b, const std::vector<ObservationKey>& keys, const AugmentSpec* augment,
                             uint64_t seed, int64_t first_position) {
   const int64_t B = b.actions.shape.at(0);
-  if (b.state.shape.size() != 3 || b.state.shape[1] != 1)
-    throw Error("training batch", "observation history is not fed to policies yet: n_obs_steps must be 1, the batch has " +
-                                      (b.state.shape.size() == 3 ? std::to_string(b.state.shape[1]) : std::string("?")));
+  if (b.state.shape.size() != 3 || b.state.shape[1] < 1)
+    throw Error("training batch", "state is " + shape_string(b.state.shape) + ", expected [B, n_obs_steps, S]");
+  // One observation step: [B, ...] tensors; more: [B, T, ...] (Policy::history()).
+  const int64_t T = b.state.shape[1];
+  const std::vector<int64_t> lead = T == 1 ? std::vector<int64_t>{B} : std::vector<int64_t>{B, T};
   TrainBatch out;
   out.size = B;
   for (size_t key_index = 0; key_index < keys.size(); ++key_index) {
@@ -62,27 +64,30 @@ TrainBatch make_train_batch(const EpisodeBatch& b, const std::vector<Observation
     const auto src = source_of(b, k.key);
     if (!src.bytes && !src.floats)
       throw Error("training batch", "the policy reads '" + k.key + "'; the data has " + what_it_has(b));
-    std::vector<int64_t> shape = {B};
+    std::vector<int64_t> shape = lead;
     if (k.key.rfind("images/", 0) == 0) {
-      const ByteArray& a = *src.bytes;  // [B, 1, H, W, 3]
+      const ByteArray& a = *src.bytes;  // [B, T, H, W, 3]
       const int64_t H = a.shape[2], W = a.shape[3];
-      torch::Tensor t = torch::empty({B, H, W, 3}, torch::kUInt8);
+      shape.insert(shape.end(), {H, W, 3});
+      torch::Tensor t = torch::empty(shape, torch::kUInt8);
       const size_t n = static_cast<size_t>(H * W * 3);
       const bool wrist = augment && std::find(augment->wrist_cameras.begin(), augment->wrist_cameras.end(), k.key) != augment->wrist_cameras.end();
       for (int64_t i = 0; i < B; ++i) {
-        const uint8_t* from = a.data.data() + static_cast<size_t>(i) * n;
-        uint8_t* to = t.data_ptr<uint8_t>() + static_cast<size_t>(i) * n;
-        if (augment) {
-          std::mt19937_64 rng(mix(seed, static_cast<uint64_t>(first_position + i), key_index));
-          augment_image(from, static_cast<int>(H), static_cast<int>(W), draw_augmentation(*augment, wrist, rng), to);
-        } else {
-          std::copy_n(from, n, to);
+        // One draw per (sample, camera), applied to each of its T steps: one consistent view.
+        std::mt19937_64 rng(mix(seed, static_cast<uint64_t>(first_position + i), key_index));
+        const AugmentDraw draw = augment ? draw_augmentation(*augment, wrist, rng) : AugmentDraw{};
+        for (int64_t s = 0; s < T; ++s) {
+          const size_t at = static_cast<size_t>(i * T + s) * n;
+          const uint8_t* from = a.data.data() + at;
+          uint8_t* to = t.data_ptr<uint8_t>() + at;
+          if (augment) augment_image(from, static_cast<int>(H), static_cast<int>(W), draw, to);
+          else std::copy_n(from, n, to);
         }
       }
       out.obs.images[k.key] = t;
       continue;
     }
-    const FloatArray& a = *src.floats;  // [B, 1, ...]
+    const FloatArray& a = *src.floats;  // [B, T, ...]
     shape.insert(shape.end(), a.shape.begin() + 2, a.shape.end());
     torch::Tensor t = torch::from_blob(const_cast<float*>(a.data.data()), shape, torch::kFloat32).clone();
     if (k.key == "state") out.obs.state = t;

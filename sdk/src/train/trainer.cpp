@@ -142,10 +142,6 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
   const ConfigNode config = load_variant(o.variant, o.scale, o.overrides);
   const ConfigNode train_block = config.has("train") ? config.at("train") : ConfigNode::map(config.loc());
   const TrainRecipe recipe = TrainRecipe::from_config(train_block);
-  if (recipe.n_obs_steps != 1)
-    throw Error(train_block.has("n_obs_steps") ? train_block.at("n_obs_steps").loc().str() : o.variant,
-                "train.n_obs_steps " + std::to_string(recipe.n_obs_steps) +
-                    ": observation history is not fed through the composition yet; train with --set train.n_obs_steps=1");
 
   // Data parallel: each rank takes an equal slice of every global batch; only rank 0 writes.
   BatchSampler::check_world(recipe.batch, o.distributed.enabled() ? o.distributed.world : 1);
@@ -161,6 +157,11 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
   if (o.threads > 0) set_threads(o.threads);
   const std::vector<ObservationKey> keys = policy.observation_keys();
   const int64_t H = policy.horizon(), A = policy.action_dim();
+  if (recipe.n_obs_steps != 0 && recipe.n_obs_steps != policy.history())
+    throw Error(train_block.at("n_obs_steps").loc().str(),
+                "train.n_obs_steps " + std::to_string(recipe.n_obs_steps) + " but the policy reads " +
+                    std::to_string(policy.history()) + " observation step(s) (policy.observation.history, with the fusion's history and the head's "
+                    "conditioning sized for it); change the policy, or give 0 to follow it");
 
   // Data: each file split by episode, chunks re-based into the policy's decoding frame.
   std::vector<Part> parts;
@@ -171,7 +172,7 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
     if (demos.empty()) throw Error(path, "holds no demonstrations");
     const EpisodeSplit split = split_episodes(demos, recipe.val_fraction, o.seed);
     EpisodeDatasetOptions dopt;
-    dopt.n_obs_steps = 1;
+    dopt.n_obs_steps = policy.history();
     dopt.horizon = H;
     dopt.effector = policy.composition().end_effector();
     dopt.demos = split.train;

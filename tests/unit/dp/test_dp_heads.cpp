@@ -53,6 +53,18 @@ TEST(ConcatFusion, ErrorsNameGroupAndShapes) {
   EXPECT_NE(msg.find("flatten|mean"), std::string::npos) << msg;
 }
 
+TEST(ConcatFusion, HistoryOrdersFeaturesStepMajorLikeDiffusionPolicy) {
+  // Groups [a0, b0, a1, b1] (encoders a and b at steps 0 and 1) -> [a0 | b0 | a1 | b1] flattened:
+  // Diffusion Policy's [B, T * per-step features].
+  auto fusion = make<vtla::Fusion>("type: fusion.concat\nwidths: [2, 1]\nlengths: [2, 1]\nhistory: 2\n");
+  EXPECT_EQ(fusion->width(), 10);
+  auto seq = [](float from, int64_t L, int64_t W) { return group(torch::arange(from, from + L * W).reshape({1, L, W})); };
+  const vtla::Context ctx = fusion->fuse({seq(1, 2, 2), seq(5, 1, 1), seq(6, 2, 2), seq(10, 1, 1)});
+  EXPECT_TRUE(ctx.global.equal(torch::arange(1, 11, torch::kFloat32).reshape({1, 10})));
+  const std::string msg = error_of([&] { fusion->fuse({seq(1, 2, 2), seq(5, 1, 1)}); });
+  EXPECT_NE(msg.find("x 2 observation steps"), std::string::npos) << msg;
+}
+
 const char* kTinyDiffusion =
     "type: action_head.diffusion\nhorizon: 8\naction_dim: 3\nglobal_cond_dim: 5\ndown_dims: [16, 32]\n"
     "diffusion_step_embed_dim: 16\n";

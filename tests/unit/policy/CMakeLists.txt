@@ -4,7 +4,7 @@
 set(VTLA_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/lib/vtla/test_plugins)
 vtla_add_plugin(test_tactile_probe SOURCES tactile_probe_plugin.cpp LINK vtla::nn OUTPUT_DIR ${VTLA_TEST_PLUGIN_DIR} NO_INSTALL)
 
-vtla_add_test(test_policy SOURCES test_policy.cpp test_tactile_forms.cpp LINK vtla::vtla)
+vtla_add_test(test_policy SOURCES test_policy.cpp test_tactile_forms.cpp test_policy_history.cpp LINK vtla::vtla)
 target_link_libraries(test_policy PRIVATE ${CMAKE_DL_LIBS})
 add_dependencies(test_policy vtla_plugin_test_tactile_probe)
 # 100 AdamW steps for each of the paper's variants: the slowest test, give it room.

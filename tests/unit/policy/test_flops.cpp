@@ -204,7 +204,7 @@ TEST(Flops, MatchesTheMatmulsOfARealAct) {
   };
   const std::vector<Case> cases = {
       {"omnivtla", {}}, {"vla_pi0", {}}, {"dp", {}}, {"vta", {}},
-      {"dp", {"policy.action_head={type: action_head.regression, horizon: 16, action_dim: 10, cond_dim: 74}"}}};
+      {"dp", {"policy.action_head={type: action_head.regression, horizon: 16, action_dim: 10, cond_dim: 148}"}}};
   for (const Case& v : cases) {
     for (const bool cache : {true, false}) {
       const std::string name = v.name + (v.overrides.empty() ? "" : " + regression");

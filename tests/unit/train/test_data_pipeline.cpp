@@ -3,6 +3,7 @@
 // to the global batch), and camera augmentation (deterministic per seed, every factor within its
 // configured range, wrist cameras only colour-jittered, the warp a real crop + rotation).
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 
 #include <algorithm>
 #include <numeric>
@@ -12,6 +13,7 @@
 #include "vtla/train/augment.hpp"
 #include "vtla/train/batch_sampler.hpp"
 #include "vtla/train/episode_split.hpp"
+#include "vtla/train/train_batch.hpp"
 
 namespace vtla::train {
 namespace {
@@ -159,6 +161,35 @@ TEST(Augment, WarpIsACropAndARotation) {
   AugmentDraw bad;
   bad.crop = 0;
   EXPECT_THROW(augment_image(grey.data(), 2, 2, bad, o.data()), Error);
+}
+
+TEST(TrainBatch, HistoryStepsShareOneAugmentationDraw) {
+  // Two samples of two observation steps; each sample's steps hold the same image, so one draw per
+  // (sample, camera) gives the two steps the same pixels, and the two samples other ones.
+  const int64_t B = 2, T = 2, H = 32, W = 48;
+  const std::vector<uint8_t> img = pattern(static_cast<int>(H), static_cast<int>(W));
+  EpisodeBatch b;
+  b.base_rgb = ByteArray({B, T, H, W, 3});
+  for (int64_t i = 0; i < B * T; ++i) std::copy(img.begin(), img.end(), b.base_rgb.data.begin() + i * H * W * 3);
+  b.state = FloatArray({B, T, 4});
+  for (size_t i = 0; i < b.state.data.size(); ++i) b.state.data[i] = static_cast<float>(i);
+  b.actions = FloatArray({B, 5, 3});
+  b.prompts = {"a", "b"};
+  const std::vector<ObservationKey> keys = {{"images/base", {H, W, 3}, "uint8", ""}, {"state", {4}, "float32", ""}};
+  AugmentSpec spec;
+  const TrainBatch tb = make_train_batch(b, keys, &spec, /*seed=*/5);
+  const torch::Tensor im = tb.obs.images.at("images/base");
+  ASSERT_EQ(im.sizes(), (std::vector<int64_t>{B, T, H, W, 3}));
+  EXPECT_TRUE(im[0][0].equal(im[0][1]));
+  EXPECT_TRUE(im[1][0].equal(im[1][1]));
+  EXPECT_FALSE(im[0][0].equal(im[1][0]));
+  ASSERT_EQ(tb.obs.state.sizes(), (std::vector<int64_t>{B, T, 4}));
+  EXPECT_EQ(tb.obs.state[1][0][2].item<float>(), 10.0f);  // [b=1, t=0, 2] = (1 * 2 + 0) * 4 + 2
+  // One step: [B, ...] as before.
+  EpisodeBatch one = b;
+  one.base_rgb = ByteArray({B, 1, H, W, 3});
+  one.state = FloatArray({B, 1, 4});
+  EXPECT_EQ(make_train_batch(one, keys, nullptr, 0).obs.images.at("images/base").sizes(), (std::vector<int64_t>{B, H, W, 3}));
 }
 
 }  // namespace

@@ -138,7 +138,8 @@ TEST(Launcher, AnErrorLinePrintedByEveryRankShowsOnce) {
   });
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_NE(e.find("exited with status 1"), std::string::npos) << e;
-  const std::string line = "vtla: error: data.h5: the same mistake\n";
+  // Once, tagged with the rank whose copy arrived first (the ranks race).
+  const std::string line = "data.h5: the same mistake\n";
   const size_t first = err.find(line);
   ASSERT_NE(first, std::string::npos) << err;
   EXPECT_EQ(err.find("the same mistake", first + line.size()), std::string::npos) << err;

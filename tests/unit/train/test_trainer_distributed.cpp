@@ -106,6 +106,11 @@ class DistributedTrainer : public testing::Test {
                                   "--out", out, "--random-init", "--seed", "3", "--threads", "1", "--quiet",
                                   "--steps", std::to_string(steps), "--batch", std::to_string(batch), "--log-every", "1", "--checkpoint-every", "10",
                                   "--set", "policy.action_head={type: action_head.regression, horizon: 16, action_dim: 10, cond_dim: 74, hidden: [64, 64]}",
+                                  // One observation step: the 2 ranks' arithmetic then equals one process's bit
+                                  // for bit. With DP's two steps the encoders' gradients over B x T frames round
+                                  // differently (1e-8), and this 20-step run at a constant 1e-3 amplifies any
+                                  // such difference, as it does a 1e-6 change of the learning rate, to 1e-4.
+                                  "--set", "policy.observation.history=1", "--set", "policy.fusion.history=1",
                                   "--set", "train.n_obs_steps=1",
                                   "--set", "train.schedule={type: constant, peak_lr: 1.0e-3, warmup_steps: 0}",
                                   "--set", "train.clip_grad_norm=0.05",

@@ -66,8 +66,9 @@ struct VTLA_API ActOptions {
 // One camera, tactile group or the state, as the policy expects it.
 struct VTLA_API ObservationKey {
   std::string key;                 // "images/base", "tactile/gripper", "state"
-  // Without the batch dim: [H,W,3] uint8, [n_taxels,3] N, [S]. Tactile groups are always fed as
-  // raw forces, whatever form the encoders read them in (the doc says which).
+  // One step, without the batch dim (nor the history dim, see Policy::history()): [H,W,3] uint8,
+  // [n_taxels,3] N, [S]. Tactile groups are always fed as raw forces, whatever form the encoders
+  // read them in (the doc says which).
   std::vector<int64_t> shape;
   std::string dtype;               // "uint8" | "float32"
   std::string doc;
@@ -90,6 +91,12 @@ class VTLA_API Policy {
   // Writes dir atomically: a sibling temp directory, then a rename (an existing dir is replaced
   // only once everything is written).
   void save(const std::string& dir) const;
+
+  // Observation steps per sample (policy.observation.history; Diffusion Policy: 2). Above 1, every
+  // camera, tactile and state tensor of an observation carries them after the batch dim,
+  // [B,T,...], oldest first (stack_history() builds that from T single-step observations); the
+  // encoders see each step, the fusion all of them, the head the newest step's state.
+  int64_t history() const;
 
   // One chunk for a (batched) observation: normalised actions [B,H,A] and, decoded through the
   // end-effector from `current` (one RobotState per batch element; empty = the URDF's zero pose),
@@ -137,6 +144,10 @@ class VTLA_API Policy {
   explicit Policy(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// T single-step observations (oldest first, each [B,...]) -> one observation of [B,T,...] tensors,
+// the prompts of the newest. Every step must hold the same keys and shapes.
+VTLA_API Observation stack_history(const std::vector<Observation>& steps);
 
 // Loads a variant file for a scale with overrides and expands its presets: what from_config
 // composes and `vtla config resolve --scale` prints.

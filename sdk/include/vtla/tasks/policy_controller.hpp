@@ -15,6 +15,10 @@
 // measured then, so no command outlives its chunk. Each step's action is also encoded back against
 // the measured state (EndEffector::encode_action, no IK), for the episode record and the metrics.
 // check_policy_fits makes sure the policy's effector and the task's agree on what an action means.
+// A policy with an observation history of T steps (Policy::history(), Diffusion Policy: 2) gets the
+// T most recent control steps' observations at each replan: the controller also observes at the
+// T-1 steps before one; at the start of an episode the first observation stands in for the steps
+// before it, as training pads them.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -66,6 +70,9 @@ class VTLA_API PolicyController : public Controller {
   ControlStep act(TaskEnv& env) override;
 
   int replans() const { return replans_; }  // policy calls (chunks predicted) this episode
+  // Observations taken this episode: one per replan, plus, with a history of T steps, the T-1 steps
+  // before each replan after the first.
+  int observations() const { return observations_; }
   int execute_horizon() const;              // the effective k (the chunk length when 0 was asked)
   const Policy& policy() const { return *policy_; }
 
@@ -74,8 +81,10 @@ class VTLA_API PolicyController : public Controller {
   PolicyControllerOptions options_;
   uint64_t episode_seed_ = 0;
   int replans_ = 0;
+  int observations_ = 0;
   std::vector<EffectorCommand> queue_;  // the current chunk's first k commands
   size_t next_ = 0;
+  std::vector<Observation> history_;  // the latest observed steps, oldest first (history > 1 only)
 };
 
 }  // namespace vtla::tasks

@@ -40,7 +40,7 @@ struct VTLA_API AugmentSpec {
 struct VTLA_API TrainRecipe {
   int64_t steps = 1000;
   int64_t batch = 32;         // global batch (split over ranks)
-  int64_t n_obs_steps = 1;    // observation history (DP: 2)
+  int64_t n_obs_steps = 0;    // observation history (DP: 2); 0 = the policy's (policy.observation.history)
   OptimizerSpec optimizer;
   LrSchedule schedule;
   double clip_grad_norm = 1.0;  // global norm; 0 = no clipping

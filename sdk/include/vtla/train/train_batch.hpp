@@ -27,7 +27,9 @@ struct VTLA_API TrainBatch {
   int64_t size = 0;
 };
 
-// `augment` null: no augmentation (validation). Single-step observations only (n_obs_steps 1).
+// `augment` null: no augmentation (validation). One observation step gives [B, ...] tensors, more
+// give [B, T, ...] (what Policy::history() > 1 reads); one augmentation draw per (sample, camera)
+// serves all of a sample's steps.
 // `first_position`: where the batch's first sample sits in the global batch (a rank's offset).
 VTLA_API TrainBatch make_train_batch(const EpisodeBatch& batch, const std::vector<ObservationKey>& keys,
                                      const AugmentSpec* augment, uint64_t seed, int64_t first_position = 0);

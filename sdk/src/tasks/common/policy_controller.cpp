@@ -205,14 +205,31 @@ void PolicyController::reset(TaskEnv& env, uint64_t seed) {
   check_policy_fits(*policy_, env);
   episode_seed_ = seed;
   replans_ = 0;
+  observations_ = 0;
   queue_.clear();
   next_ = 0;
+  history_.clear();
 }
 
 ControlStep PolicyController::act(TaskEnv& env) {
+  const size_t T = static_cast<size_t>(policy_->history());
+  const size_t left = queue_.size() - next_;  // commands left in the chunk, this step's included
+  if (T > 1 && left > 0 && left < T) {
+    // One of the T-1 steps before the next replan: its observation joins that replan's history.
+    history_.push_back(policy_observation(*policy_, env.observe(), env.task()));
+    ++observations_;
+    if (history_.size() > T) history_.erase(history_.begin());
+  }
   if (next_ >= queue_.size()) {
     const TaskObservation obs = env.observe();
-    const Observation o = policy_observation(*policy_, obs, env.task());
+    ++observations_;
+    Observation o = policy_observation(*policy_, obs, env.task());
+    if (T > 1) {
+      history_.push_back(o);
+      while (history_.size() < T) history_.insert(history_.begin(), history_.front());  // the episode's start
+      while (history_.size() > T) history_.erase(history_.begin());
+      o = stack_history(history_);
+    }
     ActOptions ao;
     ao.steps = options_.flow_steps;
     // A distinct, reproducible noise stream per chunk (splitmix-style mixing of the three seeds).

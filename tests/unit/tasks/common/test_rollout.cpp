@@ -278,6 +278,31 @@ TEST(Rollout, PolicyControllerReplansEveryKSteps) {
   EXPECT_NE(e.find("0..10"), std::string::npos) << e;
 }
 
+TEST(Rollout, PolicyWithObservationHistoryObservesTheStepsBeforeEachReplan) {
+  // Diffusion Policy's two observation steps (the DP presets), with the regression head.
+  const TaskConfig t = short_task(23);
+  SKIP_WITHOUT_EGL(t);
+  auto env = make_env(t, make_effector(t, registry()), true);
+  PolicyOptions o;
+  o.random_init = true;
+  o.overrides = {"policy.action_head={type: action_head.regression, horizon: 16, action_dim: 10, cond_dim: 148}"};
+  auto policy = std::make_shared<Policy>(Policy::from_config(std::string(VTLA_SOURCE_DIR) + "/configs/variants/dp.yaml", registry(), o));
+  ASSERT_EQ(policy->history(), 2);
+  PolicyController c(policy, {4, 0, 0});
+  const eval::EpisodeMetrics m = run_episode(*env, c, "can", 5, 0);
+  ASSERT_GT(env->steps(), 8) << m.failure;
+  const int replans = (env->steps() + 3) / 4;
+  EXPECT_EQ(c.replans(), replans);
+  // One observation per replan, and one more at the last step of every chunk executed to its end
+  // (the step before the next replan).
+  EXPECT_EQ(c.observations(), replans + env->steps() / 4) << env->steps() << " steps";
+  // With k = 1 every step replans and every step's observation is the next one's history.
+  PolicyController every(policy, {1, 0, 0});
+  run_episode(*env, every, "can", 5, 0);
+  EXPECT_EQ(every.replans(), env->steps());
+  EXPECT_EQ(every.observations(), env->steps());
+}
+
 TEST(Rollout, PolicyThatDoesNotFitTheTaskIsAClearError) {
   const TaskConfig t = short_task(5);
   auto env = make_env(t, make_effector(t, registry()), false);
