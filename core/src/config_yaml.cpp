@@ -38,15 +38,36 @@ const char* kind_word(const YAML::Node& n) {
   }
 }
 
-ConfigNode build(const YAML::Node& n, const std::string& name) {
+// Limits on one document, so that a hostile file is refused instead of expanding without bound:
+// aliases share nodes in yaml-cpp's tree but are copied into a ConfigNode, so a 9-level alias
+// bomb of a few hundred bytes would expand to 10^9 values here.
+constexpr size_t kMaxValues = 1000000;  // scalars, lists and maps, aliases counted as expanded
+constexpr size_t kMaxDepth = 200;       // nesting of lists and maps
+
+struct Budget {
+  size_t values = 0;
+  size_t depth = 0;
+};
+
+ConfigNode build(const YAML::Node& n, const std::string& name, Budget& budget) {
   const SourceLoc loc = loc_of(n.Mark(), name);
+  if (++budget.values > kMaxValues)
+    throw BuildError{loc, "refused: the document expands to more than " + std::to_string(kMaxValues) +
+                              " values, the limit for one config (aliases count as copies: a YAML alias bomb?)"};
+  struct Nest {
+    Budget& b;
+    explicit Nest(Budget& x) : b(x) { ++b.depth; }
+    ~Nest() { --b.depth; }
+  } nest(budget);
+  if (budget.depth > kMaxDepth)
+    throw BuildError{loc, "refused: lists and maps nest deeper than " + std::to_string(kMaxDepth) + " levels, the limit for one config"};
   switch (n.Type()) {
     case YAML::NodeType::Scalar:
       // yaml-cpp tags plain scalars "?"; quoted, block (| >) and explicitly tagged ones are not plain.
       return ConfigNode::scalar(n.Scalar(), loc, n.Tag() != "?");
     case YAML::NodeType::Sequence: {
       ConfigNode seq = ConfigNode::sequence(loc);
-      for (const auto& e : n) seq.push_back(build(e, name));
+      for (const auto& e : n) seq.push_back(build(e, name, budget));
       return seq;
     }
     case YAML::NodeType::Map: {
@@ -59,7 +80,7 @@ ConfigNode build(const YAML::Node& n, const std::string& name) {
         if (map.has(key))
           throw BuildError{key_loc, "duplicate key '" + key + "' (first at line " +
                                         std::to_string(map.key_loc(key).line) + ")"};
-        ConfigNode value = build(it->second, name);
+        ConfigNode value = build(it->second, name, budget);
         // An empty value ("key:" then a newline) is marked at the next token; point at the key.
         if (value.is_null() && value.loc().line != key_loc.line) value.set_loc(key_loc);
         map.set(key, std::move(value), key_loc);
@@ -133,7 +154,8 @@ void emit_block(const ConfigNode& n, size_t indent, std::string& out) {
 ConfigNode parse_yaml(const std::string& text, const std::string& name) {
   const YAML::Node root = load_yaml(text, name);
   try {
-    return build(root, name);
+    Budget budget;
+    return build(root, name, budget);
   } catch (const BuildError& e) {
     throw Error(e.at.str() + ": " + e.what);
   } catch (const YAML::Exception& e) {
@@ -169,7 +191,8 @@ std::string column_note(const SourceLoc& at) {
 ConfigNode parse_yaml_value(const std::string& text, const SourceLoc& loc) {
   ConfigNode value;
   try {
-    value = build(YAML::Load(text), loc.file);
+    Budget budget;
+    value = build(YAML::Load(text), loc.file, budget);
   } catch (const YAML::Exception& e) {
     throw Error(loc.str() + ": malformed value '" + text + "': " + e.msg + column_note(loc_of(e.mark, "")));
   } catch (const BuildError& e) {

@@ -1,5 +1,6 @@
 // Composition: deep merge, `base:` inheritance, --set overrides, path resolution.
 #include <filesystem>
+#include <string>
 
 #include "config_test_util.hpp"
 #include "vtla/core/config.hpp"
@@ -123,6 +124,29 @@ TEST(ConfigOverride, MalformedAssignmentsAreErrors) {
   EXPECT_EQ(error_of([&] { apply_override(root, "a.d={k: 1, k: 2}"); }),
             "--set a.d={k: 1, k: 2}: malformed value '{k: 1, k: 2}': duplicate key 'k' (first at line 1) (column 8)");
   EXPECT_EQ(root, yaml("a: {b: 1}\nl: [1]\n"));  // failed overrides change nothing
+}
+
+TEST(ConfigLimits, AnAliasBombAndDeepNestingAreRefused) {
+  // 9 levels of 9 aliases each: 342 bytes that would expand to 9^9 (3.9e8) values (unrefused, a
+  // hang that the test's timeout would end).
+  std::string bomb = "a: &a [\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\",\"lol\"]\n";
+  for (char c = 'b'; c <= 'i'; ++c) {
+    const char p = static_cast<char>(c - 1);
+    bomb += std::string(1, c) + ": &" + c + " [";
+    for (int k = 0; k < 9; ++k) bomb += std::string(k ? "," : "") + "*" + p;
+    bomb += "]\n";
+  }
+  std::string e = error_of([&] { parse_yaml(bomb, "bomb.yaml"); });
+  EXPECT_NE(e.find("bomb.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("more than 1000000 values"), std::string::npos) << e;
+  // 300 nested lists.
+  e = error_of([&] { parse_yaml("x: " + std::string(300, '[') + std::string(300, ']') + "\n", "deep.yaml"); });
+  EXPECT_NE(e.find("deep.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("deeper than 200 levels"), std::string::npos) << e;
+  // A large honest document is fine: 100,000 values.
+  std::string big = "v: [";
+  for (int i = 0; i < 100000; ++i) big += (i ? ",1" : "1");
+  EXPECT_EQ(parse_yaml(big + "]\n", "big.yaml").at("v").size(), 100000u);
 }
 
 TEST(ConfigPath, ResolvesRelativeToTheDefiningFileThenSearchDirs) {
