@@ -41,7 +41,9 @@ Observation read_observation(const std::string& path, const Policy& policy, cons
     if (!t.count(key.key)) {
       std::string have;
       for (const auto& [k, v] : t) have += (have.empty() ? "" : ", ") + k;
-      throw Error(path, "missing observation '" + key.key + "' " + shape_string(key.shape) + " " + key.dtype +
+      std::vector<int64_t> per_sample = key.shape;  // with a history of T steps: [T, ...] per sample
+      if (policy.history() > 1) per_sample.insert(per_sample.begin(), policy.history());
+      throw Error(path, "missing observation '" + key.key + "' " + shape_string(per_sample) + " " + key.dtype +
                             " (the file has: " + (have.empty() ? "nothing" : have) + "; `vtla act CONFIG --example-obs FILE` writes a valid one)");
     }
   const int64_t B = obs.batch_size();
@@ -72,8 +74,10 @@ void write_example(const std::string& path, const Policy& policy, uint64_t seed)
     out["robot/effector_q"] = torch::from_blob(robot[0].effector_q.data(), {1, robot[0].effector_q.size()}, torch::kFloat64).clone();
   save_tensors(path, out, {{"format", "vtla-observation"}, {"prompt", obs.prompt[0]}});
   std::cout << "wrote " << path << ":\n";
+  const int64_t T = policy.history();
+  const std::string lead = T > 1 ? " (batch first, then " + std::to_string(T) + " observation steps, oldest first)" : " (batch first)";
   for (const auto& k : policy.observation_keys())
-    std::cout << "  " << k.key << "  " << k.dtype << " " << shape_string(k.shape) << " (batch first)  " << k.doc << "\n";
+    std::cout << "  " << k.key << "  " << k.dtype << " " << shape_string(k.shape) << lead << "  " << k.doc << "\n";
   std::cout << "  robot/arm_q, robot/effector_q  float64 [B,n]  the robot state the chunk's relative actions start from\n";
 }
 
