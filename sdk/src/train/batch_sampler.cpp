@@ -6,6 +6,7 @@
 #include <string>
 
 #include "vtla/core/error.hpp"
+#include "train/seed_mix.hpp"
 
 namespace vtla::train {
 
@@ -23,10 +24,7 @@ void BatchSampler::shuffle() {
   order_.resize(samples_);
   std::iota(order_.begin(), order_.end(), size_t{0});
   // splitmix64 of (seed, epoch): an epoch's order depends on nothing else.
-  uint64_t z = seed_ + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(pos_.epoch + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  std::mt19937_64 rng(z ^ (z >> 31));
+  std::mt19937_64 rng(detail::splitmix64(seed_ + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(pos_.epoch + 1)));
   for (size_t i = samples_ - 1; i > 0; --i) std::swap(order_[i], order_[std::uniform_int_distribution<size_t>(0, i)(rng)]);
 }
 

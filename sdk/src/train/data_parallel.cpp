@@ -1,5 +1,6 @@
 // The trainer's data-parallel steps (data_parallel.hpp).
 #include "train/data_parallel.hpp"
+#include "train/seed_mix.hpp"
 
 #include "vtla/core/error.hpp"
 #include "vtla/train/batch_sampler.hpp"
@@ -41,10 +42,7 @@ std::vector<size_t> DataParallel::local(const std::vector<size_t>& global) const
 
 uint64_t DataParallel::rank_seed(uint64_t seed) const {
   if (rank() == 0) return seed;
-  uint64_t z = seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(rank());
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return detail::splitmix64(seed + 0x9E3779B97F4A7C15ull * static_cast<uint64_t>(rank()));
 }
 
 double DataParallel::mean(double local_value, int64_t step) {

@@ -7,6 +7,7 @@
 
 #include "vtla/core/error.hpp"
 #include "vtla/train/augment.hpp"
+#include "train/seed_mix.hpp"
 
 namespace vtla::train {
 
@@ -29,14 +30,6 @@ Source source_of(const EpisodeBatch& b, const std::string& key) {
     if (it != b.tactile.end()) r.floats = &it->second;
   }
   return r;
-}
-
-// splitmix64 of (seed, a, b): the generator of one image's augmentation.
-uint64_t mix(uint64_t seed, uint64_t a, uint64_t b) {
-  uint64_t z = seed + 0x9E3779B97F4A7C15ull * (a + 1) + 0xD1B54A32D192ED03ull * (b + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
 }
 
 std::string what_it_has(const EpisodeBatch& b) {
@@ -74,7 +67,7 @@ TrainBatch make_train_batch(const EpisodeBatch& b, const std::vector<Observation
       const bool wrist = augment && std::find(augment->wrist_cameras.begin(), augment->wrist_cameras.end(), k.key) != augment->wrist_cameras.end();
       for (int64_t i = 0; i < B; ++i) {
         // One draw per (sample, camera), applied to each of its T steps: one consistent view.
-        std::mt19937_64 rng(mix(seed, static_cast<uint64_t>(first_position + i), key_index));
+        std::mt19937_64 rng(detail::mix(seed, static_cast<uint64_t>(first_position + i), key_index));
         const AugmentDraw draw = augment ? draw_augmentation(*augment, wrist, rng) : AugmentDraw{};
         for (int64_t s = 0; s < T; ++s) {
           const size_t at = static_cast<size_t>(i * T + s) * n;

@@ -27,6 +27,7 @@
 #include "vtla/train/recipe.hpp"
 #include "vtla/train/run_config.hpp"
 #include "train/data_parallel.hpp"
+#include "train/seed_mix.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,13 +39,7 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// splitmix64: independent streams per (seed, step, purpose).
-uint64_t mix(uint64_t seed, uint64_t a, uint64_t b = 0) {
-  uint64_t z = seed + 0x9E3779B97F4A7C15ull * (a + 1) + 0xD1B54A32D192ED03ull * (b + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+using detail::mix;  // independent streams per (seed, step, purpose)
 
 // One episode file's training (and validation) demos.
 struct Part {
