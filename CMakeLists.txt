@@ -49,6 +49,9 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# vtla serve: Boost.Beast/Asio (headers only) for HTTP/WebSocket, msgpack-cxx for the wire format.
+find_package(Boost 1.74 REQUIRED)
+find_package(msgpack CONFIG REQUIRED)
 # Data-parallel training (sdk/src/train/process_group.cpp): LibTorch's c10d Gloo process group,
 # whose header needs Gloo's (Debian's libgloo-dev); linked privately into libvtla.
 find_package(Gloo CONFIG REQUIRED)

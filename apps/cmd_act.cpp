@@ -81,7 +81,7 @@ void write_example(const std::string& path, const Policy& policy, uint64_t seed)
   std::cout << "  robot/arm_q, robot/effector_q  float64 [B,n]  the robot state the chunk's relative actions start from\n";
 }
 
-void write_chunk(const std::string& path, const ActionChunk& chunk) {
+void write_chunk(const std::string& path, const ActionChunk& chunk, const Policy& policy) {
   const int64_t B = chunk.batch(), H = chunk.horizon();
   torch::Tensor pose = torch::zeros({B, H, 4, 4}, torch::kFloat64);
   torch::Tensor width = torch::zeros({B, H}, torch::kFloat64);
@@ -98,7 +98,10 @@ void write_chunk(const std::string& path, const ActionChunk& chunk) {
       for (int64_t j = 0; j < nq; ++j) eq[b][h][j] = c.effector_q[j];
       for (int64_t j = 0; j < na && j < c.arm_q.size(); ++j) aq[b][h][j] = c.arm_q[j];
     }
-  TensorMap out{{"actions", chunk.actions.contiguous()}, {"commands/tool_pose", pose},
+  // actions_raw: the chunk in the robot's units (norm stats undone), float32 as `vtla serve` replies it.
+  TensorMap out{{"actions", chunk.actions.contiguous()},
+                {"actions_raw", policy.raw_actions(chunk.actions).to(torch::kFloat32).contiguous()},
+                {"commands/tool_pose", pose},
                 {"commands/gripper_width", width}, {"commands/clamped", clamped}};
   if (nq) out["commands/effector_q"] = eq;
   if (na) out["commands/arm_q"] = aq;
@@ -165,7 +168,7 @@ void add_act_command(CLI::App& app) {
   cmd->add_option("--weights", a->weights, "Checkpoint directory whose weights.safetensors (and norm stats) to load");
   cmd->add_option("--obs", a->obs, "Observation safetensors: tensors named by key (images/base, tactile/gripper, state)");
   cmd->add_option("--prompt", a->prompt, "Language instruction (default: the config's observation.prompt)");
-  cmd->add_option("--out", a->out, "Output safetensors: actions [1,H,A] (normalised) and commands/*");
+  cmd->add_option("--out", a->out, "Output safetensors: actions [1,H,A] (normalised), actions_raw (robot units) and commands/*");
   cmd->add_option("--example-obs", a->example, "Write a valid example observation for this config and exit");
   cmd->add_option("--seed", a->seed, "Seeds the noise and, with --random-init, the weights");
   cmd->add_option("--steps", a->steps, "Flow/diffusion steps (default: the head's)");
@@ -181,23 +184,9 @@ void add_act_command(CLI::App& app) {
   cmd->add_option("--repeat", a->repeat, "Timed act() calls for --profile (default 3)")->check(CLI::Range(1, 1000));
   cmd->callback([a] {
     const auto t0 = std::chrono::steady_clock::now();
-    Policy policy = [&] {
-      if (fs::is_directory(a->config)) return Policy::load(a->config, default_registry());
-      PolicyOptions o;
-      o.scale = a->scale;
-      o.overrides = a->sets;
-      if (a->random_init) o.overrides.push_back("runtime.seed=" + std::to_string(a->seed));
-      if (a->threads > 0) o.overrides.push_back("runtime.threads=" + std::to_string(a->threads));
-      o.random_init = a->random_init || !a->weights.empty();
-      return Policy::from_config(a->config, default_registry(), o);
-    }();
+    Policy policy = open_policy({"vtla act", a->config, a->weights, a->scale, a->sets, a->seed, a->threads, a->random_init});
     if (a->threads > 0) set_threads(a->threads);  // a checkpoint directory carries its own runtime.threads
     const double compose_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!a->weights.empty()) {
-      Policy ckpt = Policy::load(a->weights, default_registry());
-      policy.load_state_dict(ckpt.state_dict(), true);
-      if (ckpt.norm_stats()) policy.set_norm_stats(*ckpt.norm_stats());
-    }
     if (!a->example.empty()) {
       write_example(a->example, policy, a->seed);
       return;
@@ -220,7 +209,7 @@ void add_act_command(CLI::App& app) {
       if (a->out.empty()) return;
     }
     ActionChunk chunk = policy.act(obs, robot, options);
-    write_chunk(a->out, chunk);
+    write_chunk(a->out, chunk, policy);
     std::cout << "wrote " << a->out << ": actions " << shape_string(shape_of(chunk.actions)) << ", "
               << chunk.horizon() << " commands per batch element\n";
   });

@@ -1,6 +1,7 @@
 #pragma once
 // The `vtla` subcommands. Each file adds one subcommand to the app; main.cpp runs it and turns any
 // error into one line on stderr and a non-zero exit.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 
 namespace vtla {
 class PluginRegistry;
+class Policy;
 }  // namespace vtla
 
 namespace vtla::cli {
@@ -28,12 +30,26 @@ void add_task_command(CLI::App& app);     // VTLA_WITH_SIM only (cmd_task.cpp)
 void add_objtac_command(CLI::App& app);
 void add_train_command(CLI::App& app);     // cmd_train.cpp
 void add_eval_command(CLI::App& app);      // cmd_eval.cpp
+void add_serve_command(CLI::App& app);     // cmd_serve.cpp
 
 // Shared helpers (common.cpp).
 // A registry with every plugin found on the default search path.
 PluginRegistry& default_registry();
 // Parses "a,b,c" into numbers; `what` names the option in the error.
 std::vector<double> parse_number_list(const std::string& text, const std::string& what);
+// How a command names its policy (open_policy.cpp): a variant config or a checkpoint directory.
+struct PolicyArgs {
+  std::string command;   // for errors: "vtla serve"
+  std::string config;    // variant YAML or checkpoint directory
+  std::string weights;   // optional checkpoint whose weights and norm stats go on top
+  std::string scale;
+  std::vector<std::string> sets;
+  uint64_t seed = 0;     // with random_init: the weights' seed
+  int threads = 0;       // > 0: runtime.threads of a config
+  bool random_init = false;
+};
+Policy open_policy(const PolicyArgs& args);
+
 // Splits "a,b,c" at commas, dropping empty items ("a,,b" -> a, b).
 std::vector<std::string> split_list(const std::string& text);
 

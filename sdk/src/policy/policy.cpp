@@ -343,6 +343,13 @@ torch::Tensor Policy::predict(const Observation& obs, const ActOptions& options)
   return a.narrow(2, 0, action_dim());
 }
 
+torch::Tensor Policy::raw_actions(const torch::Tensor& normalised) const {
+  torch::Tensor raw = normalised.to(torch::kFloat64);
+  if (impl_->stats) raw = raw * (vec(impl_->stats->actions.std).to(torch::kFloat64) + kStdEps) +
+                          vec(impl_->stats->actions.mean).to(torch::kFloat64);
+  return raw;
+}
+
 ActionChunk Policy::act(const Observation& obs, const std::vector<RobotState>& current, const ActOptions& options) {
   c10::InferenceMode inference;
   ActionChunk chunk;
@@ -351,10 +358,7 @@ ActionChunk Policy::act(const Observation& obs, const std::vector<RobotState>& c
   const int64_t B = chunk.actions.size(0), H = chunk.actions.size(1), A = chunk.actions.size(2);
   if (!current.empty() && static_cast<int64_t>(current.size()) != B)
     throw Error("act", std::to_string(current.size()) + " robot states for a batch of " + std::to_string(B));
-  torch::Tensor raw = chunk.actions.to(torch::kFloat64);
-  if (impl_->stats) raw = raw * (vec(impl_->stats->actions.std).to(torch::kFloat64) + kStdEps) +
-                          vec(impl_->stats->actions.mean).to(torch::kFloat64);
-  raw = raw.contiguous();
+  torch::Tensor raw = raw_actions(chunk.actions).contiguous();
   const EndEffector& ee = *impl_->composition.end_effector();
   for (int64_t b = 0; b < B; ++b) {
     Eigen::MatrixXd m(H, A);

@@ -105,6 +105,9 @@ class VTLA_API Policy {
   ActionChunk act(const Observation& obs, const std::vector<RobotState>& current = {}, const ActOptions& options = {});
   // The normalised chunk alone [B,H,A] (A = the end-effector's action dim).
   torch::Tensor predict(const Observation& obs, const ActOptions& options = {});
+  // A normalised chunk [B,H,A] in the robot's units: the inverse of the action z-score (the
+  // identity without norm stats), float64. What act() decodes and `vtla serve` replies.
+  torch::Tensor raw_actions(const torch::Tensor& normalised) const;
   // The observation as the encoders see it: keys checked, the state z-scored (not padded), each
   // tactile group in the form the encoders read it: raw forces rendered into float tactile images
   // [B,3,S,S] in [-1,1], or, for a group only raw-force encoders read, the checked forces [B,n,3].
