@@ -81,6 +81,24 @@ st_io.save({'input': torch.rand(2, 3, 32, 32) * 2 - 1}, '$tmp/in.safetensors'); 
   expect_error encode.size "tactile/gripper.*16, 16" -- "$vtla" encode "$tmp/enc.yaml" --random-init --input "$tmp/small.safetensors" --out "$tmp/tok.safetensors"
 fi
 expect_error encode.noweights "--weights FILE or --random-init" -- "$vtla" encode "$tmp/enc.yaml" --input "$tmp/in.safetensors" --out "$tmp/tok.safetensors"
+# encoder.torchscript: a traced torchvision resnet18 (--random-init keeps the module file's weights) vs PyTorch.
+if /usr/bin/python3 -c "import torch, torchvision" 2>/dev/null; then
+  ts=$tmp/ts st="import sys; sys.path.insert(0, 'tests/parity/twins'); import st_io"
+  /usr/bin/python3 tests/fixtures/torchscript/make_torchscript_encoder.py "$ts" >/dev/null
+  printf 'type: encoder.torchscript\nmodule: resnet18.pt\ninput_keys: [images/base]\noutput_width: 512\n' >"$ts/enc.yaml"
+  /usr/bin/python3 -c "$st; st_io.save({'input': st_io.load('$ts/reference.safetensors')['resnet.base_u8']}, '$ts/in.safetensors')"
+  expect_ok encode.torchscript "output \[2, 1, 512\]" -- "$vtla" encode "$ts/enc.yaml" --random-init --input "$ts/in.safetensors" --out "$ts/tok.safetensors"
+  if /usr/bin/python3 -c "$st; r = st_io.load('$ts/reference.safetensors'); t = st_io.load('$ts/tok.safetensors'); \
+sys.exit(0 if (t['output'][:, 0] - r['resnet.base_out']).abs().max().item() <= 1e-5 else 1)"; then ok; else bad "encode.torchscript: tokens differ from PyTorch"; fi
+  expect_error encode.torchscript.width "resnet18.pt: input 'images/base'.*got \[2, 512\]" -- "$vtla" encode "$ts/enc.yaml" --random-init \
+    --set output_width=256 --input "$ts/in.safetensors" --out "$ts/tok.safetensors"
+  printf 'base: [%s/configs/scales/tiny.yaml, %s/configs/variants/families/dp_gripper.yaml]\npolicy:\n  encoders:\n%s\n%s\n%s\n' "$src" "$src" \
+    '    - {type: encoder.torchscript, module: resnet18.pt, input_keys: [images/base, images/wrist], output_width: 512}' \
+    '    - {preset: dp_state}' \
+    '  fusion: {preset: dp_fusion, widths: [512, 10]}' >"$ts/dp_ts.yaml"
+  printf '  action_head: {preset: dp_head, global_cond_dim: 2068}\n' >>"$ts/dp_ts.yaml"
+  expect_ok inspect.torchscript "policy.encoders.0 +encoder.torchscript +11176512 " -- "$vtla" inspect "$ts/dp_ts.yaml"
+fi
 
 # weights inspect
 expect_ok weights "^[a-z_]+ +F32 +\[" -- "$vtla" weights inspect "$fixtures/safetensors/numpy_written.safetensors"
