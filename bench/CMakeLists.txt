@@ -29,3 +29,12 @@ if(VTLA_WITH_SIM)
   target_link_libraries(bench_tasks PRIVATE vtla::vtla)
   target_compile_definitions(bench_tasks PRIVATE VTLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+if(TARGET vtla::vtla)
+  # vtla serve's cost beyond inference: the same observation through PolicyService::infer and as a
+  # loopback WebSocket request, side by side (overhead = serve / act - 1).
+  vtla_add_bench(bench_serve bench_serve.cpp)
+  target_link_libraries(bench_serve PRIVATE vtla::vtla Boost::headers Threads::Threads)
+  target_include_directories(bench_serve PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(bench_serve PRIVATE VTLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VTLA_PLUGIN_DIR="${VTLA_PLUGIN_OUTPUT_DIR}")
+endif()

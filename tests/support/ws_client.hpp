@@ -1,6 +1,6 @@
 #pragma once
-// A blocking WebSocket test client on Boost.Beast, for driving PolicyServer in tests and the
-// serving benchmark: connect (optionally with an API key), read the metadata frame, send binary
+// A blocking WebSocket client on Boost.Beast, for driving PolicyServer in tests and
+// bench_serve: connect (optionally with an API key), read the metadata frame, send binary
 // requests, and read replies or the error text + close code.
 #include <optional>
 #include <string>
@@ -21,6 +21,7 @@ class WsClient {
   WsClient(int port, const std::string& api_key = "") : ws_(ioc_) {
     net::ip::tcp::resolver resolver(ioc_);
     net::connect(ws_.next_layer(), resolver.resolve("127.0.0.1", std::to_string(port)));
+    ws_.next_layer().set_option(net::ip::tcp::no_delay(true));
     ws_.set_option(beast::websocket::stream_base::decorator([api_key](beast::websocket::request_type& req) {
       if (!api_key.empty()) req.set(beast::http::field::authorization, "Api-Key " + api_key);
     }));

@@ -105,6 +105,9 @@ class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket socket, PolicyServer::Impl& server) : stream_(std::move(socket)), server_(server) {
     beast::error_code ec;
+    // Replies are small and latency-bound: without this, Nagle's algorithm meeting the client's
+    // delayed ACK holds each reply ~40 ms on loopback.
+    stream_.socket().set_option(tcp::no_delay(true), ec);
     const auto ep = stream_.socket().remote_endpoint(ec);
     peer_ = ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
   }

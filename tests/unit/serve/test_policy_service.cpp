@@ -7,7 +7,7 @@
 
 #include "build_registry.hpp"
 #include "error_of.hpp"
-#include "serve_helpers.hpp"
+#include "serve_requests.hpp"
 #include "vtla/policy/policy.hpp"
 #include "vtla/serve/policy_service.hpp"
 

@@ -1,7 +1,8 @@
 #pragma once
-// Shared by the serve tests: tensors <-> msgpack-numpy arrays, and requests in the project's or
+// Shared by the serve tests and bench_serve: tensors <-> msgpack-numpy arrays, and requests in the project's or
 // openpi's key names built from a policy's example observation.
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 #include <torch/torch.h>
@@ -21,8 +22,8 @@ inline serve::NdArray ndarray(const torch::Tensor& t) {
   return a;
 }
 
-inline torch::Tensor tensor(const serve::NdArray& a) {
-  EXPECT_EQ(a.dtype, "<f4");
+inline torch::Tensor tensor(const serve::NdArray& a) {  // float32 replies
+  if (a.dtype != "<f4") throw std::runtime_error("expected a <f4 array, got " + a.dtype);
   torch::Tensor t = torch::empty(a.shape, torch::kFloat32);
   std::memcpy(t.data_ptr(), a.data.data(), a.data.size());
   return t;
