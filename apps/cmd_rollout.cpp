@@ -3,17 +3,23 @@
 // per episode (both cameras, tactile inset), a trajectory plot and a tactile strip. A failed,
 // diverged or erroring episode is a recorded failure with its reason, never an abort. Policies:
 // `expert` (the scripted expert) or a variant config / checkpoint directory (a learned policy
-// executing action chunks, replanning every --execute-horizon steps).
+// executing action chunks, replanning every --execute-horizon steps). With --control-loop a learned
+// policy runs through vtla::ControlLoop instead, as a deployment would: episodes paced in wall-clock
+// real time at the task's rate, the next chunk predicted on a worker thread (async or sync), stale
+// steps dropped, the last command held when a chunk is late; the timing statistics go to
+// OUT/control_loop.md.
 #include <cstdio>
 #include <filesystem>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
 #include "vtla/tasks/task.hpp"
+#include "vtla/tasks/loop_controller.hpp"
 #include "vtla/tasks/media.hpp"
 #include "vtla/tasks/policy_controller.hpp"
 #include "vtla/tasks/pool.hpp"
@@ -46,29 +52,11 @@ struct RolloutArgs {
   std::string video;
   bool plot = false, strip = false;
   int media_episodes = 3;
+  // The real-time control loop (learned policies).
+  bool control_loop = false, ensemble = false;
+  std::string loop_mode = "async";
+  double threshold = 0.5, ensemble_m = 0.01, inference_delay_ms = 0;
 };
-
-// A variant config (composed, --random-init or its init: sources) or a checkpoint directory, as
-// `vtla act` loads them; --weights loads a checkpoint's weights and norm stats on top.
-std::shared_ptr<Policy> load_policy(const RolloutArgs& a) {
-  auto p = [&] {
-    if (fs::is_directory(a.policy)) return Policy::load(a.policy, default_registry());
-    if (!fs::exists(a.policy))
-      throw Error("vtla rollout --policy", "'" + a.policy + "' is neither 'expert', a variant config nor a checkpoint directory");
-    PolicyOptions o;
-    o.scale = a.scale;
-    o.overrides = a.sets;
-    if (a.random_init) o.overrides.push_back("runtime.seed=" + std::to_string(a.seed));
-    o.random_init = a.random_init || !a.weights.empty();
-    return Policy::from_config(a.policy, default_registry(), o);
-  }();
-  if (!a.weights.empty()) {
-    Policy ckpt = Policy::load(a.weights, default_registry());
-    p.load_state_dict(ckpt.state_dict(), true);
-    if (ckpt.norm_stats()) p.set_norm_stats(*ckpt.norm_stats());
-  }
-  return std::make_shared<Policy>(std::move(p));
-}
 
 // The square camera size the policy reads (0 when it reads no camera).
 int policy_image_size(const Policy& p) {
@@ -90,6 +78,10 @@ void rollout(const RolloutArgs& a) {
   setenv("LP_NUM_THREADS", "1", /*overwrite=*/0);
   const bool expert = a.policy == "expert";
   if (!expert && a.touch != "on") throw Error("vtla rollout --expert-touch", "applies to --policy expert only");
+  if (expert && a.control_loop) throw Error("vtla rollout --control-loop", "applies to a learned policy, not --policy expert");
+  const bool loop_opts = a.loop_mode != "async" || a.threshold != 0.5 || a.ensemble || a.ensemble_m != 0.01 || a.inference_delay_ms != 0;
+  if (!a.control_loop && loop_opts)
+    throw Error("vtla rollout", "--loop-mode, --threshold, --temporal-ensemble, --ensemble-m and --inference-delay-ms apply to --control-loop");
   tasks::TaskConfig task = tasks::TaskConfig::load(tasks::find_task(a.task));
   if (a.max_steps > 0) task.max_steps = a.max_steps;
   std::vector<std::string> objects;
@@ -103,12 +95,15 @@ void rollout(const RolloutArgs& a) {
   // The scripted expert is cheap to copy per worker; a learned policy is loaded once per worker and
   // runs LibTorch's own threads, so it defaults to one worker.
   const int workers = std::max(1, std::min(a.workers > 0 ? a.workers : (expert ? hw : 1), a.episodes));
-  const int threads = a.threads > 0 ? a.threads : std::max(1, hw / workers);
+  // With the control loop each worker's control thread (simulation, rendering) runs beside its
+  // inference thread: leave it a core.
+  const int threads = a.threads > 0 ? a.threads : std::max(1, hw / workers - (a.control_loop ? 1 : 0));
 
   std::vector<std::shared_ptr<Policy>> policies;
   int image = a.image_size;
   if (!expert) {
-    for (int w = 0; w < workers; ++w) policies.push_back(load_policy(a));
+    const PolicyArgs source{"vtla rollout --policy", a.policy, a.weights, a.scale, a.sets, a.seed, 0, a.random_init};
+    for (int w = 0; w < workers; ++w) policies.push_back(std::make_shared<Policy>(open_policy(source)));
     if (!image) image = policy_image_size(*policies[0]);  // render what the policy reads
     apply_runtime({"cpu", "float32", threads, 0});
   }
@@ -117,6 +112,22 @@ void rollout(const RolloutArgs& a) {
   const auto effector = tasks::make_effector(task, default_registry());
   const tasks::PolicyControllerOptions pco{a.execute_horizon, a.flow_steps, a.seed};
   const auto plan = tasks::plan_episodes(task, objects, a.episodes, a.seed);
+
+  tasks::LoopControllerOptions lco;
+  lco.loop.execute_horizon = a.execute_horizon;
+  lco.loop.mode = a.loop_mode == "sync" ? InferenceMode::Sync : InferenceMode::Async;
+  lco.loop.threshold = a.threshold;
+  lco.loop.ensemble = a.ensemble;
+  lco.loop.ensemble_m = a.ensemble_m;
+  lco.loop.inference_delay_ms = a.inference_delay_ms;
+  lco.flow_steps = a.flow_steps;
+  lco.seed = a.seed;
+  std::mutex timing_mu;
+  ControlStats timing;  // every episode's, merged
+  lco.on_episode = [&](const ControlStats& s) {
+    std::lock_guard<std::mutex> g(timing_mu);
+    timing.merge(s);
+  };
 
   auto make_env = [&](int) { return tasks::make_env(task, effector, render); };
   if (render || !expert) {
@@ -142,6 +153,7 @@ void rollout(const RolloutArgs& a) {
   spec.make_env = make_env;
   spec.make_controller = [&](int w) -> std::unique_ptr<tasks::Controller> {
     if (expert) return tasks::make_expert({a.touch == "on", 0, 3});
+    if (a.control_loop) return std::make_unique<tasks::LoopController>(policies[static_cast<size_t>(w)], lco);
     return std::make_unique<tasks::PolicyController>(policies[static_cast<size_t>(w)], pco);
   };
   const int media_n = video_file ? 1 : (a.media_episodes > 0 ? a.media_episodes : a.episodes);
@@ -161,6 +173,15 @@ void rollout(const RolloutArgs& a) {
     const int k = a.execute_horizon > 0 ? a.execute_horizon : static_cast<int>(policies[0]->horizon());
     policy_text += ", executing " + std::to_string(k) + " of " + std::to_string(policies[0]->horizon()) +
                    " actions per chunk, LibTorch threads " + std::to_string(threads);
+    if (a.control_loop) {
+      char b[160];
+      std::snprintf(b, sizeof b, ", control loop at %g Hz (%s", task.control_hz, a.loop_mode.c_str());
+      policy_text += b;
+      if (a.loop_mode == "async") std::snprintf(b, sizeof b, ", threshold %g", a.threshold), policy_text += b;
+      if (a.ensemble) std::snprintf(b, sizeof b, ", temporal ensemble m %g", a.ensemble_m), policy_text += b;
+      if (a.inference_delay_ms > 0) std::snprintf(b, sizeof b, ", +%g ms per inference", a.inference_delay_ms), policy_text += b;
+      policy_text += ")";
+    }
   }
   if (!a.quiet)
     std::cerr << "rollout: " << task.name << ", policy " << policy_text << ", " << a.episodes << " episodes on " << workers
@@ -179,6 +200,12 @@ void rollout(const RolloutArgs& a) {
   const std::string summary = eval::summary_markdown(rows, title);
   eval::write_text_atomic((fs::path(a.out) / "summary.md").string(), summary);
   std::cout << summary;
+  if (a.control_loop) {
+    // Every episode's statistics arrived when its controller was destroyed (the pool is done).
+    const std::string t = "# " + title + "\n\n" + timing.summary();
+    eval::write_text_atomic((fs::path(a.out) / "control_loop.md").string(), t);
+    std::cout << "\n" << timing.summary();
+  }
 }
 
 }  // namespace
@@ -214,6 +241,22 @@ void add_rollout_command(CLI::App& app) {
   c->add_option("--media-episodes", a->media_episodes, "Episodes that get videos/plots/strips, from the first (0 = all)")
       ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
+  c->add_flag("--control-loop", a->control_loop,
+              "Run a learned policy through the real-time control loop: episodes paced at the task's rate, inference on a "
+              "worker thread; timing statistics in OUT/control_loop.md");
+  c->add_option("--loop-mode", a->loop_mode, "Control loop: async (next chunk requested at the threshold) or sync (when the queue is empty)")
+      ->check(CLI::IsMember({"async", "sync"}))
+      ->capture_default_str();
+  c->add_option("--threshold", a->threshold,
+                "Control loop, async: request the next chunk when the actions left are <= this fraction of the executed horizon")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  c->add_flag("--temporal-ensemble", a->ensemble, "Control loop: blend overlapping chunks (ACT's temporal ensembling)");
+  c->add_option("--ensemble-m", a->ensemble_m, "Temporal ensembling weights exp(-m i), i = 0 the oldest prediction")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  c->add_option("--inference-delay-ms", a->inference_delay_ms, "Control loop: add this delay to every inference (a slowed policy)")
+      ->check(CLI::Range(0.0, 1e6));
   c->add_flag("--quiet", a->quiet, "No progress bar");
   c->callback([a] { rollout(*a); });
 }

@@ -3,15 +3,17 @@
 # find_package(Vtla) + vtla_add_plugin() (+ vtla::nn), and checks with the installed CLI that the
 # SDK's plugins and the example plugin are found, that the example's variant (OmniVTLA with
 # encoder.taxel_mlp reading raw forces) composes, writes an example observation, acts on it and
-# drives a short pick_place_gripper rollout (skipped without EGL: the variant reads cameras), and
-# that the embedding app composes a variant and decodes actions.
+# drives a short pick_place_gripper rollout (skipped without EGL: the variant reads cameras), that
+# the embedding app composes a variant and decodes actions, and that the control-loop example
+# drives pick_place_gripper in real time for 3 s and prints its timing statistics (skipped without
+# EGL).
 set -euo pipefail
 build=$1 src=$2 work=$3
 rm -rf "$work"
 mkdir -p "$work"
 prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" >/dev/null
-for ex in tactile_encoder_plugin embed_app; do
+for ex in tactile_encoder_plugin embed_app control_loop; do
   cmake -S "$src/examples/$ex" -B "$work/$ex" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
   cmake --build "$work/$ex" -j 2 >/dev/null
 done
@@ -61,4 +63,19 @@ out=$("$work/embed_app/embed_app" "$prefix/share/vtla/configs/variants/omnivtla.
 echo "$out"
 grep -q "composed omnivtla" <<<"$out" || fail "embed_app did not compose"
 [ "$(grep -c 'ik ok' <<<"$out")" = 2 ] || fail "embed_app IK"
+
+# 3 s at 30 Hz through vtla::ControlLoop with the tiny pi0 (random init), async inference.
+set +e
+out=$("$work/control_loop/control_loop" --policy vla_pi0 --random-init --seconds 3 --flow-steps 2 --threads 1 2>&1)
+rc=$?
+set -e
+echo "$out"
+if [ $rc -ne 0 ] && grep -q "EGL" <<<"$out"; then
+  echo "control_loop skipped: no headless EGL on this machine (the variant reads cameras)"
+else
+  [ $rc -eq 0 ] || fail "control_loop example"
+  grep -q "| ticks | 90 (3.0 s at 30 Hz) |" <<<"$out" || fail "control_loop did not run 90 ticks"
+  grep -q "late chunks" <<<"$out" || fail "control_loop printed no statistics"
+  grep -q "jitter p99 .* ms" <<<"$out" || fail "control_loop printed no jitter"
+fi
 echo "install + examples: OK"

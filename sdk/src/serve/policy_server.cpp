@@ -75,18 +75,34 @@ struct PolicyServer::Impl {
     else default_log(line);
   }
 
-  // The inference queue.
+  // The inference queue. `inference` is held by whoever runs the handler: the worker for queued
+  // requests, or an I/O thread that found the queue empty and the worker idle and runs the request
+  // itself (two thread hand-offs fewer; only with 2+ I/O threads, so one is always free for the
+  // network). Either way one request at a time, in arrival order.
   std::mutex queue_mutex;
   std::condition_variable queue_cv;
   std::deque<Job> queue;
-  bool stopping = false;
+  bool stopping = false, worker_busy = false;
+  std::mutex inference;
   std::thread worker;
-  void submit(Job job) {
+  // Queues the job, or returns true with `inference` locked when the caller may run it now.
+  bool submit_or_claim(Job& job) {
     {
       std::lock_guard<std::mutex> lock(queue_mutex);
+      if (stopping) return false;
+      if (options.io_threads >= 2 && queue.empty() && !worker_busy && inference.try_lock()) return true;
       queue.push_back(std::move(job));
     }
     queue_cv.notify_one();
+    return false;
+  }
+  // The handler's answer: {reply, ""} or {"", error message}.
+  std::pair<std::string, std::string> run(const Job& job) {
+    try {
+      return {handler->handle(job.request, job.timing), ""};
+    } catch (const std::exception& e) {
+      return {"", *e.what() ? e.what() : "the request failed"};
+    }
   }
   void work();
 
@@ -226,7 +242,11 @@ class Session : public std::enable_shared_from_this<Session> {
     Job job{shared_from_this(), beast::buffers_to_string(buffer_.data()), RequestTiming{}};
     buffer_.consume(buffer_.size());
     if (served_ > 0) job.timing.prev_total_ms = prev_total_ms_;
-    server_.submit(std::move(job));
+    if (!server_.submit_or_claim(job)) return;  // the worker answers through reply()
+    auto [payload, error] = server_.run(job);
+    server_.inference.unlock();
+    if (error.empty()) send_reply(std::move(payload));
+    else send_error(std::move(error));
   }
 
   void send_reply(std::string payload) {
@@ -279,15 +299,18 @@ void PolicyServer::Impl::work() {
       if (stopping) return;
       job = std::move(queue.front());
       queue.pop_front();
+      worker_busy = true;
     }
-    std::string reply, error;
-    try {
-      reply = handler->handle(job.request, job.timing);
-    } catch (const std::exception& e) {
-      error = e.what();
-      if (error.empty()) error = "the request failed";
+    std::pair<std::string, std::string> answer;
+    {
+      std::lock_guard<std::mutex> lock(inference);
+      answer = run(job);
     }
-    job.session->reply(std::move(reply), std::move(error));
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex);
+      worker_busy = false;
+    }
+    job.session->reply(std::move(answer.first), std::move(answer.second));
   }
 }
 

@@ -254,9 +254,9 @@ torch::Tensor PolicyService::infer(const Observation& observation) {
 }
 
 std::string PolicyService::handle(const std::string& request, const RequestTiming& timing) {
-  const WireValue value = decode_msgpack(request.data(), request.size(), options_.limits);
-  const auto t0 = std::chrono::steady_clock::now();
-  torch::Tensor actions = infer(observation(value));
+  const Observation obs = observation(decode_msgpack(request.data(), request.size(), options_.limits));
+  const auto t0 = std::chrono::steady_clock::now();  // infer_ms: the policy alone (predict, unnormalise)
+  torch::Tensor actions = infer(obs);
   const double infer_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   NdArray a;
   a.dtype = "<f4";

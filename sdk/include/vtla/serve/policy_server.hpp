@@ -8,10 +8,12 @@
 //   - a request the handler refuses gets the message as a text frame, then a close with code 1011
 //     (as openpi sends its traceback), and one log line; the other connections go on.
 // No compression; a message cap (1009 "message too big" above it); keep-alive pings with an idle
-// timeout drop dead clients. Networking runs on `io_threads` threads and never waits on inference:
-// requests from all connections go through one queue to one inference thread (the handler is only
-// ever called from it, so a policy is never run by two threads at once), and a connection sends its
-// next request only after its reply, so each connection is served in order. No Boost in this header.
+// timeout drop dead clients. Networking runs on `io_threads` threads. Requests from all connections
+// go through one FIFO queue to one inference thread, and the handler never runs twice at once: a
+// request that finds the queue empty and that thread idle is run by the I/O thread that read it
+// (two thread hand-offs fewer; only with 2+ I/O threads, so another one keeps serving the network).
+// A connection sends its next request only after its reply, so each connection is served in order.
+// No Boost in this header.
 //
 //   auto server = vtla::serve::PolicyServer(handler, {.port = 8000});
 //   server.start();          // binds (port 0: an ephemeral port, see port()) and serves
@@ -32,7 +34,8 @@ struct VTLA_API RequestTiming {
   double prev_total_ms = -1;
 };
 
-// What the server serves. Both calls come from the server's single inference thread.
+// What the server serves. metadata() is called once, by start(); handle() never twice at once
+// (from the inference thread, or an I/O thread when the queue is idle).
 class VTLA_API RequestHandler {
  public:
   virtual ~RequestHandler();

@@ -8,7 +8,8 @@
 //     Images uint8 [H,W,3] or channel-first [3,H,W]; tactile forces float [n_taxels,3] in newtons;
 //     state float [S]; prompt str (optional: the config's prompt).
 //   reply: {"actions": float32 [H,A] in the robot's units (norm stats undone),
-//           "server_timing": {"infer_ms", "prev_total_ms" (from the second request on)}}
+//           "server_timing": {"infer_ms" (the policy alone: predict and unnormalise),
+//                             "prev_total_ms" (from the second request on)}}
 // Every request gets the same noise seed (ServiceOptions::seed), so a request reproduces
 // `vtla act --seed` on the same observation; openpi instead advances its rng per request.
 #include <cstdint>
