@@ -15,3 +15,9 @@ add_test(NAME serve.openpi_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURC
   $<TARGET_FILE:vtla_cli> ${PROJECT_SOURCE_DIR}/configs/variants/omnivtla.yaml ${CMAKE_CURRENT_BINARY_DIR}/serve_client)
 set_tests_properties(serve.openpi_client PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=;OMP_WAIT_POLICY=PASSIVE"
   TIMEOUT 600 SKIP_RETURN_CODE 77)
+# The same against a trained checkpoint with norm stats (replies unnormalised into robot units).
+add_test(NAME serve.openpi_client.checkpoint COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/serve_openpi_client.py
+  $<TARGET_FILE:vtla_cli> ${PROJECT_SOURCE_DIR}/models/vla_pi0_tiny_pick_place_gripper ${CMAKE_CURRENT_BINARY_DIR}/serve_client_ckpt
+  --clients 2 --requests 3)
+set_tests_properties(serve.openpi_client.checkpoint PROPERTIES ENVIRONMENT "VTLA_PLUGIN_PATH=;OMP_WAIT_POLICY=PASSIVE"
+  TIMEOUT 600 SKIP_RETURN_CODE 77)

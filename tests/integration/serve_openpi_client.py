@@ -144,11 +144,11 @@ async def bad_client(uri, key, obs, kind):
             await ws.send(packb(dict(obs, **{"images/side": obs["images/base"]})))
         elif kind == "float_image":
             await ws.send(packb(dict(obs, **{"images/base": obs["images/base"].astype(np.float32)})))
-        elif kind == "nan":
-            forces = {k: v.copy() for k, v in obs.items() if k.startswith("tactile/")}
-            for v in forces.values():
-                v[0, 0] = np.nan
-            await ws.send(packb(dict(obs, **forces)))
+        elif kind == "nan":  # NaN forces, or a NaN state for a policy without touch
+            floats = {k: v.copy() for k, v in obs.items() if k.startswith("tactile/")} or {"state": obs["state"].copy()}
+            for v in floats.values():
+                v.flat[0] = np.nan
+            await ws.send(packb(dict(obs, **floats)))
         elif kind == "text":
             await ws.send("not msgpack")
         elif kind == "oversized":
@@ -238,6 +238,7 @@ def main():
     ap.add_argument("--bad-requests", type=int, default=3)
     ap.add_argument("--seed", type=int, default=3)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--timeout", type=float, default=300, help="seconds for all client checks together")
     args = ap.parse_args()
     os.makedirs(args.workdir, exist_ok=True)
     obs_file, chunk_file = os.path.join(args.workdir, "obs.safetensors"), os.path.join(args.workdir, "chunk.safetensors")
@@ -263,7 +264,7 @@ def main():
             body = r.read().decode()
             if r.status != 200 or body != "OK\n":
                 fail(f"/healthz: {r.status} {body!r}")
-        asyncio.run(run(args, f"ws://127.0.0.1:{port}", key, obs, want))
+        asyncio.run(asyncio.wait_for(run(args, f"ws://127.0.0.1:{port}", key, obs, want), timeout=args.timeout))
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/healthz", timeout=10) as r:
             if r.status != 200:
                 fail("/healthz after the malformed clients")

@@ -26,6 +26,10 @@ class WsClient {
       if (!api_key.empty()) req.set(beast::http::field::authorization, "Api-Key " + api_key);
     }));
     ws_.read_message_max(0);
+    // One frame per message, masked and written in one piece (as Python's websockets does), not
+    // Beast's default 4 KiB fragments, each of which wakes the server.
+    ws_.auto_fragment(false);
+    ws_.write_buffer_bytes(1 << 20);
     beast::websocket::response_type res;
     ws_.handshake(res, "127.0.0.1:" + std::to_string(port), "/");
     metadata_ = read_frame().value_or("");

@@ -1,6 +1,6 @@
 // PolicyServer (Boost.Beast) with a scripted handler: the protocol (health, metadata first, replies
 // in order, errors as a text frame + close 1011, the API key, the message cap) and robustness
-// (many clients at once, inference never run by two threads, slow, silent, half-sent and vanished
+// (many clients at once, never two inferences at once, slow, silent, half-sent and vanished
 // clients do not stall the others).
 #include <gtest/gtest.h>
 
@@ -138,7 +138,7 @@ TEST(PolicyServer, AMessageOverTheCapIsClosedWith1009) {
   EXPECT_EQ(small.request(std::string(1000, 'y')).value_or("?").substr(0, 6), "echo:y");
 }
 
-TEST(PolicyServer, ManyClientsAtOnceAreServedInOrderByOneInferenceThread) {
+TEST(PolicyServer, ManyClientsAtOnceAreServedInOrderOneInferenceAtATime) {
   Served s(/*delay_ms=*/1);
   constexpr int kClients = 16, kRequests = 20;
   std::atomic<int> good{0}, wrong{0};
@@ -157,7 +157,8 @@ TEST(PolicyServer, ManyClientsAtOnceAreServedInOrderByOneInferenceThread) {
   EXPECT_EQ(good.load(), kClients * kRequests);
   EXPECT_EQ(wrong.load(), 0);
   EXPECT_EQ(s.handler->max_in_flight_.load(), 1) << "two requests ran inference at once";
-  EXPECT_EQ(s.handler->threads_.size(), 1u);
+  // The inference thread, plus the I/O threads that ran a request finding the queue idle.
+  EXPECT_LE(s.handler->threads_.size(), 3u);
 }
 
 TEST(PolicyServer, BadClientsMixedWithGoodOnesDoNotCostAGoodRequest) {
