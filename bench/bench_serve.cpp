@@ -43,7 +43,7 @@ void BM_ServeOverhead(benchmark::State& state) {
     service->infer(obs);
     client.request(request);
   }
-  double infer_ms = 0, serve_ms = 0;
+  double infer_ms = 0, serve_ms = 0, handle_ms = 0;
   for (auto _ : state) {
     const auto t0 = Clock::now();
     auto reply = client.request(request);
@@ -54,9 +54,11 @@ void BM_ServeOverhead(benchmark::State& state) {
     }
     const auto v = vtla::serve::decode_msgpack(reply->data(), reply->size());
     infer_ms += v.find("server_timing")->find("infer_ms")->real;
+    handle_ms += v.find("server_timing")->find("handle_ms")->real;
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["infer_ms"] = infer_ms / n;
+  state.counters["handle_ms"] = handle_ms / n;
   state.counters["serve_ms"] = serve_ms / n;
   state.counters["overhead"] = serve_ms / infer_ms - 1.0;
   state.counters["request_kb"] = static_cast<double>(request.size()) / 1024.0;

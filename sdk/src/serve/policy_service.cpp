@@ -2,6 +2,7 @@
 #include "vtla/serve/policy_service.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <map>
 
@@ -64,14 +65,23 @@ std::string numpy_dtype_name(const std::string& dtype) {
   return dtype;
 }
 
+// A float32 tensor's first non-finite value, named by its index (a plain scan: this runs on every
+// request, where a handful of tensor ops would cost more than the scan).
 void check_finite(const torch::Tensor& t, const std::string& key) {
-  torch::Tensor bad = torch::isfinite(t).logical_not();
-  if (!bad.any().item<bool>()) return;
-  torch::Tensor at = torch::nonzero(bad)[0];
-  std::string index;
-  for (int64_t i = 0; i < at.size(0); ++i) index += (i ? "," : "") + std::to_string(at[i].item<int64_t>());
-  const double value = t.flatten()[bad.flatten().nonzero()[0][0].item<int64_t>()].item<double>();
-  throw Error(key, "value at [" + index + "] is " + std::to_string(value) + " (not finite)");
+  const float* p = t.data_ptr<float>();
+  const int64_t n = t.numel();
+  for (int64_t i = 0; i < n; ++i) {
+    if (std::isfinite(p[i])) continue;
+    std::string index;
+    int64_t rest = i;
+    std::vector<int64_t> at(static_cast<size_t>(t.dim()));
+    for (int64_t d = t.dim() - 1; d >= 0; --d) {
+      at[static_cast<size_t>(d)] = rest % t.size(d);
+      rest /= t.size(d);
+    }
+    for (size_t d = 0; d < at.size(); ++d) index += (d ? "," : "") + std::to_string(at[d]);
+    throw Error(key, "value at [" + index + "] is " + std::to_string(p[i]) + " (not finite)");
+  }
 }
 
 // openpi's resize_with_pad: scale to fit inside S x S keeping the aspect ratio (bilinear), then
@@ -96,10 +106,12 @@ PolicyService::PolicyService(std::shared_ptr<Policy> policy, KeyMap map, Service
     : policy_(std::move(policy)), map_(std::move(map)), options_(options) {
   if (!policy_) throw Error("serve", "no policy");
   policy_->train(false);
+  keys_ = policy_->observation_keys();
+  default_prompt_ = policy_->config().at("policy").at("observation").at("prompt").as_string();
   // Every policy key must be reachable under some client name.
   std::vector<std::string> names;
-  for (const auto& k : policy_->observation_keys()) names.push_back(k.key);
-  for (const auto& k : policy_->observation_keys()) {
+  for (const auto& k : keys_) names.push_back(k.key);
+  for (const auto& k : keys_) {
     const std::string client = map_.client_key(k.key);
     if (map_.policy_key(client, names) != k.key)
       throw Error(map_.source, "the policy reads '" + k.key + "' but the key map feeds it from no client key (map one to it, or set passthrough: true)");
@@ -111,7 +123,7 @@ PolicyService::~PolicyService() = default;
 WireValue PolicyService::metadata_value() const {
   WireValue obs = WireValue::new_map();
   const int64_t T = policy_->history();
-  for (const auto& k : policy_->observation_keys()) {
+  for (const auto& k : keys_) {
     std::vector<int64_t> shape = k.shape;
     if (T > 1) shape.insert(shape.begin(), T);
     WireValue dims = WireValue::new_list();
@@ -130,7 +142,7 @@ WireValue PolicyService::metadata_value() const {
   m.set("horizon", WireValue::of(policy_->horizon()));
   m.set("history", WireValue::of(T));
   m.set("state_dim", WireValue::of(policy_->state_dim()));
-  m.set("prompt", WireValue::of(policy_->config().at("policy").at("observation").at("prompt").as_string()));
+  m.set("prompt", WireValue::of(default_prompt_));
   m.set("prompt_key", WireValue::of(map_.client_key("prompt")));
   m.set("key_map", WireValue::of(map_.source));
   m.set("normalised", WireValue::of(policy_->norm_stats().has_value()));
@@ -143,7 +155,7 @@ std::string PolicyService::metadata() { return encode_msgpack(metadata_value());
 Observation PolicyService::observation(const WireValue& request) const {
   if (request.kind != Kind::Map)
     throw Error("request", std::string("a request is a msgpack map of observations, got a ") + kind_name(request.kind));
-  const std::vector<ObservationKey> wanted = policy_->observation_keys();
+  const std::vector<ObservationKey>& wanted = keys_;
   const int64_t T = policy_->history();
   std::vector<std::string> names;
   for (const auto& k : wanted) names.push_back(k.key);
@@ -229,12 +241,12 @@ Observation PolicyService::observation(const WireValue& request) const {
     if (!torch::isFloatingType(t.scalar_type()))
       throw Error(where, "expected float32 " + shape_string(shape) + ", got " + got);
     if (t.sizes().vec() != shape) throw Error(where, "expected float32 " + shape_string(shape) + ", got " + got);
-    t = t.to(torch::kFloat32);
+    if (t.scalar_type() != torch::kFloat32) t = t.to(torch::kFloat32);
     check_finite(t, where);
     if (k.key == "state") obs.state = t.unsqueeze(0);
     else obs.tactile[k.key] = t.unsqueeze(0);
   }
-  std::string prompt = policy_->config().at("policy").at("observation").at("prompt").as_string();
+  std::string prompt = default_prompt_;
   if (by_key.count("prompt")) {
     const auto& [path, value] = by_key.at("prompt");
     if (value->kind != Kind::String && value->kind != Kind::Bytes)
@@ -254,6 +266,7 @@ torch::Tensor PolicyService::infer(const Observation& observation) {
 }
 
 std::string PolicyService::handle(const std::string& request, const RequestTiming& timing) {
+  const auto start = std::chrono::steady_clock::now();
   const Observation obs = observation(decode_msgpack(request.data(), request.size(), options_.limits));
   const auto t0 = std::chrono::steady_clock::now();  // infer_ms: the policy alone (predict, unnormalise)
   torch::Tensor actions = infer(obs);
@@ -265,6 +278,7 @@ std::string PolicyService::handle(const std::string& request, const RequestTimin
   WireValue timing_map = WireValue::new_map();
   timing_map.set("infer_ms", WireValue::of(infer_ms));
   if (timing.prev_total_ms >= 0) timing_map.set("prev_total_ms", WireValue::of(timing.prev_total_ms));
+  timing_map.set("handle_ms", WireValue::of(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()));
   WireValue reply = WireValue::new_map();
   reply.set("actions", WireValue::of(std::move(a)));
   reply.set("server_timing", std::move(timing_map));

@@ -9,22 +9,21 @@
 //     state float [S]; prompt str (optional: the config's prompt).
 //   reply: {"actions": float32 [H,A] in the robot's units (norm stats undone),
 //           "server_timing": {"infer_ms" (the policy alone: predict and unnormalise),
+//                             "handle_ms" (decode, checks and infer: all but the reply's encoding),
 //                             "prev_total_ms" (from the second request on)}}
 // Every request gets the same noise seed (ServiceOptions::seed), so a request reproduces
 // `vtla act --seed` on the same observation; openpi instead advances its rng per request.
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "vtla/core/types.hpp"
+#include "vtla/policy/policy.hpp"
 #include "vtla/export.hpp"
 #include "vtla/serve/key_map.hpp"
 #include "vtla/serve/policy_server.hpp"
 #include "vtla/serve/wire.hpp"
-
-namespace vtla {
-class Policy;
-}
 
 namespace vtla::serve {
 
@@ -53,6 +52,8 @@ class VTLA_API PolicyService : public RequestHandler {
   std::shared_ptr<Policy> policy_;
   KeyMap map_;
   ServiceOptions options_;
+  std::vector<ObservationKey> keys_;  // the policy's, read once
+  std::string default_prompt_;
 };
 
 }  // namespace vtla::serve
