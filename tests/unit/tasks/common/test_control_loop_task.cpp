@@ -15,6 +15,7 @@
 #include <iterator>
 
 #include "build_registry.hpp"
+#include "skip_without_egl.hpp"
 #include "error_of.hpp"
 #include "vtla/policy/policy.hpp"
 #include "vtla/serve/control_loop.hpp"
@@ -49,17 +50,6 @@ std::string read(const fs::path& p) {
   std::ifstream in(p);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
-
-#define SKIP_WITHOUT_EGL(task)                                                                     \
-  do {                                                                                             \
-    try {                                                                                          \
-      auto probe = make_env(task, make_effector(task, registry()), true);                          \
-      probe->reset("can", 1, 0);                                                                   \
-    } catch (const sim::EglError& e) {                                                             \
-      if (e.unavailable()) GTEST_SKIP() << "EGL unavailable on this machine: " << e.what();        \
-      throw;                                                                                       \
-    }                                                                                              \
-  } while (0)
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

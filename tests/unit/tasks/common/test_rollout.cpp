@@ -17,6 +17,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "build_registry.hpp"
+#include "skip_without_egl.hpp"
 #include "error_of.hpp"
 #include "tactile_probe.hpp"
 #include "vtla/tasks/task.hpp"
@@ -70,18 +71,6 @@ std::pair<int, int> png_size(const fs::path& p) {
   auto be = [&](int o) { return (h[o] << 24) | (h[o + 1] << 16) | (h[o + 2] << 8) | h[o + 3]; };
   return {be(16), be(20)};
 }
-
-// Skips the test when this machine has no EGL (the only reason rendering tests skip).
-#define SKIP_WITHOUT_EGL(task)                                                                     \
-  do {                                                                                             \
-    try {                                                                                          \
-      auto probe = make_env(task, make_effector(task, registry()), true);                          \
-      probe->reset("can", 1, 0);                                                                   \
-    } catch (const sim::EglError& e) {                                                             \
-      if (e.unavailable()) GTEST_SKIP() << "EGL unavailable on this machine: " << e.what();        \
-      throw;                                                                                       \
-    }                                                                                              \
-  } while (0)
 
 bool same(const eval::EpisodeMetrics& a, const eval::EpisodeMetrics& b) {
   return a.episode == b.episode && a.object == b.object && a.success == b.success && a.completion_steps == b.completion_steps &&
