@@ -13,6 +13,7 @@
 #include <optional>
 #include <thread>
 
+#include "policy/chunk_seed.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/types.hpp"
 #include "vtla/policy/policy.hpp"
@@ -288,12 +289,7 @@ Predictor policy_predictor(std::shared_ptr<Policy> policy, PolicyPredictorOption
     const Observation& obs = r.observations.size() > 1 ? stacked : r.observations.at(0);
     ActOptions ao;
     ao.steps = options.flow_steps;
-    // A distinct, reproducible noise stream per chunk: (seed, the run's seed, the chunk index)
-    // mixed as tasks::PolicyController mixes (seed, episode seed, replan index).
-    uint64_t z = options.seed * 0x9E3779B97F4A7C15ULL ^ (r.seed + 0x632BE59BD9B4E019ULL) ^
-                 (static_cast<uint64_t>(r.index) * 0xBF58476D1CE4E5B9ULL);
-    z = (z ^ (z >> 31)) * 0x94D049BB133111EBULL;
-    ao.seed = z ^ (z >> 29);
+    ao.seed = detail::chunk_noise_seed(options.seed, r.seed, r.index);  // as PolicyController seeds its chunks
     ActionChunk chunk = policy->act(obs, {r.state}, ao);
     return std::move(chunk.commands.at(0));
   };

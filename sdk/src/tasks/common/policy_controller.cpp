@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "policy/chunk_seed.hpp"
 #include "vtla/core/end_effector.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/policy/policy.hpp"
@@ -232,11 +233,7 @@ ControlStep PolicyController::act(TaskEnv& env) {
     }
     ActOptions ao;
     ao.steps = options_.flow_steps;
-    // A distinct, reproducible noise stream per chunk (splitmix-style mixing of the three seeds).
-    uint64_t z = options_.seed * 0x9E3779B97F4A7C15ULL ^ (episode_seed_ + 0x632BE59BD9B4E019ULL) ^
-                 (static_cast<uint64_t>(replans_) * 0xBF58476D1CE4E5B9ULL);
-    z = (z ^ (z >> 31)) * 0x94D049BB133111EBULL;
-    ao.seed = z ^ (z >> 29);
+    ao.seed = detail::chunk_noise_seed(options_.seed, episode_seed_, replans_);
     // Decoded (and IK-solved) from the state measured now: the chunk's commands are executed from here.
     const ActionChunk chunk = policy_->act(o, {env.robot_state()}, ao);
     const auto& cmds = chunk.commands.at(0);
