@@ -1,6 +1,6 @@
 #pragma once
 // The OmniVTLA SDK, one include: the core (interfaces, plugin registry, config, safetensors,
-// kinematics) and the facade (composition and inspection).
+// kinematics), the facade (composition and inspection) and deployment.
 #include "vtla/core/action_head.hpp"
 #include "vtla/core/config.hpp"
 #include "vtla/core/config_dirs.hpp"
@@ -21,3 +21,8 @@
 #include "vtla/data/episodes.hpp"
 #include "vtla/data/norm_stats.hpp"
 #include "vtla/objtac/format.hpp"
+// Deployment (docs/deploy.md): the control loop, and the policy server behind `vtla serve`.
+#include "vtla/serve/control_loop.hpp"
+#include "vtla/serve/key_map.hpp"
+#include "vtla/serve/policy_server.hpp"
+#include "vtla/serve/policy_service.hpp"
