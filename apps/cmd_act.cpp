@@ -83,7 +83,8 @@ void write_example(const std::string& path, const Policy& policy, uint64_t seed)
 
 void write_chunk(const std::string& path, const ActionChunk& chunk, const Policy& policy) {
   const int64_t B = chunk.batch(), H = chunk.horizon();
-  torch::Tensor pose = torch::zeros({B, H, 4, 4}, torch::kFloat64);
+  torch::Tensor pose = torch::zeros({B, H, 4, 4}, torch::kFloat64), target = torch::zeros({B, H, 4, 4}, torch::kFloat64);
+  torch::Tensor ik_ok = torch::zeros({B, H}, torch::kBool), ik_err = torch::zeros({B, H, 2}, torch::kFloat64);
   torch::Tensor width = torch::zeros({B, H}, torch::kFloat64);
   torch::Tensor clamped = torch::zeros({B, H}, torch::kBool);
   int64_t nq = chunk.commands[0][0].effector_q.size(), na = chunk.commands[0][0].arm_q.size();
@@ -92,7 +93,13 @@ void write_chunk(const std::string& path, const ActionChunk& chunk, const Policy
     for (int64_t h = 0; h < H; ++h) {
       const EffectorCommand& c = chunk.commands[b][h];
       for (int r = 0; r < 4; ++r)
-        for (int k = 0; k < 4; ++k) pose[b][h][r][k] = c.tool_pose.matrix()(r, k);
+        for (int k = 0; k < 4; ++k) {
+          pose[b][h][r][k] = c.tool_pose.matrix()(r, k);
+          target[b][h][r][k] = c.target_pose.matrix()(r, k);
+        }
+      ik_ok[b][h] = c.ik_converged;
+      ik_err[b][h][0] = c.ik_position_error;
+      ik_err[b][h][1] = c.ik_rotation_error;
       width[b][h] = c.gripper_width;
       clamped[b][h] = c.clamped;
       for (int64_t j = 0; j < nq; ++j) eq[b][h][j] = c.effector_q[j];
@@ -104,7 +111,14 @@ void write_chunk(const std::string& path, const ActionChunk& chunk, const Policy
                 {"commands/tool_pose", pose},
                 {"commands/gripper_width", width}, {"commands/clamped", clamped}};
   if (nq) out["commands/effector_q"] = eq;
-  if (na) out["commands/arm_q"] = aq;
+  // With IK: tool_pose is where arm_q puts the tool, target_pose what the action asked for (they
+  // differ where IK failed: ik_converged false, ik_error [m, rad] says by how much).
+  out["commands/target_pose"] = target;
+  if (na) {
+    out["commands/arm_q"] = aq;
+    out["commands/ik_converged"] = ik_ok;
+    out["commands/ik_error"] = ik_err;
+  }
   save_tensors(path, out, {{"format", "vtla-action-chunk"}});
 }
 

@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "config_detail.hpp"
+#include "vtla/core/bounded_read.hpp"
 #include "vtla/core/error.hpp"
+#include "yaml_limits.hpp"
 
 namespace vtla {
 namespace {
@@ -20,6 +22,13 @@ SourceLoc loc_of(const YAML::Mark& mark, const std::string& name) {
   if (mark.line >= 0) loc.line = mark.line + 1;
   if (mark.column >= 0) loc.column = mark.column + 1;
   return loc;
+}
+
+SourceLoc loc_of(const detail::YamlLimitExceeded& e, const std::string& name) {
+  YAML::Mark mark;
+  mark.line = e.line;
+  mark.column = e.column;
+  return loc_of(mark, name);
 }
 
 // A structural problem found while converting yaml-cpp's tree (bad or duplicate key). The callers
@@ -38,11 +47,12 @@ const char* kind_word(const YAML::Node& n) {
   }
 }
 
-// Limits on one document, so that a hostile file is refused instead of expanding without bound:
-// aliases share nodes in yaml-cpp's tree but are copied into a ConfigNode, so a 9-level alias
-// bomb of a few hundred bytes would expand to 10^9 values here.
-constexpr size_t kMaxValues = 1000000;  // scalars, lists and maps, aliases counted as expanded
-constexpr size_t kMaxDepth = 200;       // nesting of lists and maps
+// Limits on one document (yaml_limits.hpp): aliases share nodes in yaml-cpp's tree but are copied
+// into a ConfigNode, so a 9-level alias bomb of a few hundred bytes would expand to 10^9 values
+// here. check_yaml_limits refuses such a document before yaml-cpp builds its tree; the budget
+// below is the same limit kept where the copies are made.
+constexpr size_t kMaxValues = detail::kMaxYamlValues;
+constexpr size_t kMaxDepth = detail::kMaxYamlDepth;
 
 struct Budget {
   size_t values = 0;
@@ -93,7 +103,10 @@ ConfigNode build(const YAML::Node& n, const std::string& name, Budget& budget) {
 
 YAML::Node load_yaml(const std::string& text, const std::string& name) {
   try {
+    detail::check_yaml_limits(text);
     return YAML::Load(text);
+  } catch (const detail::YamlLimitExceeded& e) {
+    throw Error(loc_of(e, name).str() + ": " + e.what);
   } catch (const YAML::Exception& e) {
     throw Error(loc_of(e.mark, name).str() + ": malformed YAML: " + e.msg);
   }
@@ -167,11 +180,9 @@ ConfigNode parse_yaml_file(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw Error("config file not found: '" + path + "'");
   if (std::filesystem::is_directory(path, ec)) throw Error("config path is a directory, not a file: '" + path + "'");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read config file '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_yaml(text.str(), path);
+  const std::optional<std::string> text = read_file_bounded(path, detail::kMaxYamlFileBytes, path, "one YAML file");
+  if (!text) throw Error("cannot read config file '" + path + "'");
+  return parse_yaml(*text, path);
 }
 
 std::string to_yaml(const ConfigNode& node) {
@@ -192,7 +203,10 @@ ConfigNode parse_yaml_value(const std::string& text, const SourceLoc& loc) {
   ConfigNode value;
   try {
     Budget budget;
+    detail::check_yaml_limits(text);
     value = build(YAML::Load(text), loc.file, budget);
+  } catch (const detail::YamlLimitExceeded& e) {
+    throw Error(loc.str() + ": malformed value '" + text + "': " + e.what + column_note(loc_of(e, "")));
   } catch (const YAML::Exception& e) {
     throw Error(loc.str() + ": malformed value '" + text + "': " + e.msg + column_note(loc_of(e.mark, "")));
   } catch (const BuildError& e) {

@@ -24,6 +24,8 @@ std::vector<EffectorCommand> EndEffector::decode_poses(const Eigen::MatrixXd& ac
   for (auto& c : out) {
     c.arm_q.resize(0);
     c.ik_converged = false;
+    c.tool_pose = c.target_pose;  // without joint targets the tool is commanded to the target itself
+    c.ik_position_error = c.ik_rotation_error = 0.0;
   }
   return out;
 }

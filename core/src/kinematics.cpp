@@ -14,6 +14,7 @@
 
 #include "vtla/core/error.hpp"
 #include "vtla/core/rotation6d.hpp"  // Vector6d
+#include "vtla/core/urdf_limits.hpp"
 
 namespace vtla {
 
@@ -105,19 +106,29 @@ const char* joint_type_name(JointType t) {
 // RobotModel
 
 RobotModel RobotModel::from_file(const std::string& urdf_path) {
-  std::ifstream in(urdf_path, std::ios::binary);
-  if (!in) throw Error("URDF '" + urdf_path + "'", "cannot open the file for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw Error("URDF '" + urdf_path + "'", "read error");
-  return from_string(buf.str(), urdf_path);
+  return from_string(read_urdf_file(urdf_path), urdf_path);
 }
 
 RobotModel RobotModel::from_string(const std::string& urdf_xml, const std::string& source_name) {
   const std::string ctx = "URDF '" + source_name + "'";
   if (urdf_xml.find_first_not_of(" \t\r\n") == std::string::npos) throw Error(ctx, "the document is empty");
+  check_urdf_limits(urdf_xml, source_name);  // before tinyxml builds a DOM node per element
 
   urdf::ModelInterfaceSharedPtr model;
+  // urdfdom links each link to its children with shared_ptrs, so a joint cycle (a link that is its
+  // own ancestor) would keep those links alive after the model is gone: cut every link's child
+  // references when leaving, whatever the outcome.
+  struct CutTree {
+    urdf::ModelInterfaceSharedPtr& model;
+    ~CutTree() {
+      if (!model) return;
+      for (auto& entry : model->links_) {
+        if (!entry.second) continue;
+        entry.second->child_links.clear();
+        entry.second->child_joints.clear();
+      }
+    }
+  } cut_tree{model};
   try {
     model = urdf::parseURDF(urdf_xml);
   } catch (const std::exception& e) {
@@ -196,6 +207,19 @@ RobotModel RobotModel::from_string(const std::string& urdf_xml, const std::strin
       if (!child) throw Error(ctx, "joint '" + (*it)->name + "' names a missing child link");
       stack.push_back(child);
     }
+  }
+
+  // Links the walk from the root did not reach sit on a joint cycle (or below one): urdfdom gives
+  // such a link a parent, so it is no second root, but no chain leads to it from the root.
+  if (out.links_.size() != model->links_.size()) {
+    std::vector<std::string> cut_off;
+    for (const auto& entry : model->links_) {
+      const std::string& name = entry.first;
+      if (std::none_of(out.links_.begin(), out.links_.end(), [&](const LinkInfo& l) { return l.name == name; }))
+        cut_off.push_back(name);
+    }
+    throw Error(ctx, "link '" + cut_off.front() + "' is not connected to the root link '" + out.root_link_ +
+                         "': its parent joints form a cycle (unreachable links: " + join_names(cut_off) + ")");
   }
 
   for (const auto& j : out.joints_) {

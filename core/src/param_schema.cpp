@@ -4,6 +4,7 @@
 #include "vtla/core/param_schema.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <sstream>
 
 #include "config_detail.hpp"
@@ -211,12 +212,54 @@ class Checker {
 
   const ParamSchema& schema_;
   const SchemaLookup& lookup_;
+
+ public:
+  // A declared default, checked like a given value (without nested component lookups).
+  void check_default(const ConfigNode& value, const VtlaParamSpec& spec) const { check_value(value, spec); }
 };
 
 }  // namespace
 
 ConfigNode check_params(const ConfigNode& block, const ParamSchema& schema, const SchemaLookup& lookup) {
   return Checker(schema, lookup).check_block(block);
+}
+
+void check_schema(const ParamSchema& schema) {
+  static const std::vector<std::string> kTypes = {"int",         "float",       "bool", "string",    "path",
+                                                  "choice",      "int_list",    "float_list", "string_list",
+                                                  "map",         "component",   "component_list", "any"};
+  const SchemaLookup no_lookup;
+  const Checker checker(schema, no_lookup);
+  std::vector<std::string> seen;
+  for (size_t i = 0; i < schema.n_params; ++i) {
+    const VtlaParamSpec& spec = schema.params[i];
+    const std::string at = schema.type + ": parameter #" + std::to_string(i);
+    const std::string name = spec.name ? spec.name : "";
+    const bool name_ok = !name.empty() && name.size() <= 128 &&
+                         std::all_of(name.begin(), name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+    if (!name_ok) throw Error(at, "name " + (spec.name ? detail::double_quoted(name) : std::string("(null)")) +
+                                      " is not a parameter name (letters, digits and '_', at most 128)");
+    const std::string param = schema.type + ": parameter '" + name + "'";
+    if (name == "type") throw Error(param, "'type' is reserved: it names the plugin type in every block");
+    if (std::find(seen.begin(), seen.end(), name) != seen.end()) throw Error(param, "declared twice");
+    seen.push_back(name);
+    const std::string type = spec.type ? spec.type : "";
+    if (std::find(kTypes.begin(), kTypes.end(), type) == kTypes.end())
+      throw Error(param, "unknown type " + detail::double_quoted(type) + " (expected one of " + join(kTypes, ", ") + ")");
+    if (type == "choice" && (!spec.choices || !*spec.choices)) throw Error(param, "a choice with no choices");
+    const bool has_min = spec.flags & VTLA_PARAM_HAS_MIN, has_max = spec.flags & VTLA_PARAM_HAS_MAX;
+    if ((has_min && std::isnan(spec.min_value)) || (has_max && std::isnan(spec.max_value)) ||
+        (has_min && has_max && spec.min_value > spec.max_value))
+      throw Error(param, "range [" + number_text(spec.min_value) + ", " + number_text(spec.max_value) + "] is empty");
+    if (!spec.default_yaml) continue;
+    const std::string def = spec.default_yaml;
+    try {
+      const ConfigNode value = detail::parse_yaml_value(def, SourceLoc{"<default of " + schema.type + "." + name + ">", 0, 0});
+      if (!value.is_null()) checker.check_default(value, spec);
+    } catch (const Error& e) {
+      throw Error(param + " (" + type + ")", "default " + detail::double_quoted(def) + " does not parse: " + e.what());
+    }
+  }
 }
 
 }  // namespace vtla

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <set>
@@ -57,6 +58,53 @@ const std::set<std::string>& known_kinds() {
 }
 
 std::string str_or(const char* s, const char* fallback) { return s ? std::string(s) : std::string(fallback); }
+
+// Limits on what one descriptor may declare. A descriptor is read in place from the library's
+// memory, so a count larger than its array would read past it: the shipped libraries declare one
+// type each, and a type has at most ~30 parameters.
+constexpr uint32_t kMaxFactoriesPerLibrary = 256;
+constexpr uint32_t kMaxParamsPerType = 256;
+constexpr size_t kMaxTypeNameLength = 128;
+constexpr size_t kMaxTextLength = 4096;  // a version, library name or one-line doc
+
+// `text` with every control character (and a non-ASCII byte, where `ascii_only`) written as \xNN,
+// so a hostile string cannot drive the terminal that prints the message.
+std::string escaped(const std::string& text, bool ascii_only = false) {
+  std::string out;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f || (ascii_only && u >= 0x80)) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\x%02x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// A string field of the descriptor, read at most `max_length` + 1 bytes far: "" for null; an
+// Error naming the field when it is longer or holds a control character.
+std::string read_text(const char* s, size_t max_length, const std::string& where, const std::string& field) {
+  if (!s) return "";
+  const size_t n = strnlen(s, max_length + 1);
+  const std::string text(s, n);
+  if (n > max_length)
+    throw Error(where, field + " '" + escaped(text.substr(0, 64)) + "...' is longer than " + std::to_string(max_length) +
+                           " characters");
+  if (std::any_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    throw Error(where, field + " '" + escaped(text) + "' contains control characters");
+  return text;
+}
+
+// "kind.name": the kind, then letters, digits, '_', '-' and '.' (ASCII only, as configs spell it).
+bool is_type_name(const std::string& type, const std::string& kind) {
+  if (type.rfind(kind + ".", 0) != 0 || type.size() <= kind.size() + 1) return false;
+  return std::all_of(type.begin() + static_cast<std::ptrdiff_t>(kind.size()) + 1, type.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+  });
+}
 
 // "1.13.0" -> "1.13" (LibTorch breaks ABI between minor releases, not patch releases).
 std::string major_minor(const std::string& v) {
@@ -160,13 +208,17 @@ void PluginRegistry::load_library(const std::string& path_in) {
   if (d->cxx11_abi != VTLA_CXX11_ABI)
     throw Error(where, "built with _GLIBCXX_USE_CXX11_ABI=" + std::to_string(d->cxx11_abi) + ", this SDK uses " +
                            std::to_string(VTLA_CXX11_ABI));
+  if (d->n_factories > kMaxFactoriesPerLibrary)
+    throw Error(where, "descriptor claims " + std::to_string(d->n_factories) + " factories, over the limit of " +
+                           std::to_string(kMaxFactoriesPerLibrary) + " per library (a corrupt descriptor?)");
   if (d->n_factories > 0 && !d->factories) throw Error(where, "descriptor lists factories but the array is null");
 
   auto library = std::make_shared<LoadedLibrary>();
   library->path = path;
   library->handle = handle;
   library->descriptor = d;
-  const std::string lib_name = str_or(d->name, fs::path(path).filename().c_str());
+  std::string lib_name = read_text(d->name, kMaxTextLength, where, "library name");
+  if (lib_name.empty()) lib_name = fs::path(path).filename().string();
 
   std::vector<std::unique_ptr<Entry>> fresh;
   for (uint32_t i = 0; i < d->n_factories; ++i) {
@@ -174,20 +226,36 @@ void PluginRegistry::load_library(const std::string& path_in) {
     const std::string fw = where + ", factory #" + std::to_string(i);
     if (f.struct_size < sizeof(VtlaFactory))
       throw Error(fw, "factory struct_size " + std::to_string(f.struct_size) + " is smaller than " + std::to_string(sizeof(VtlaFactory)));
-    const std::string kind = str_or(f.kind, ""), type = str_or(f.type, "");
-    if (!known_kinds().count(kind)) throw Error(fw, "unknown kind '" + kind + "' (expected encoder, fusion, action_head or end_effector)");
-    if (type.rfind(kind + ".", 0) != 0 || type.size() <= kind.size() + 1)
-      throw Error(fw, "type name '" + type + "' must be '" + kind + ".<name>'");
+    const std::string kind = f.kind ? std::string(f.kind, strnlen(f.kind, kMaxTypeNameLength + 1)) : "";
+    const std::string type = f.type ? std::string(f.type, strnlen(f.type, kMaxTypeNameLength + 1)) : "";
+    if (!known_kinds().count(kind))
+      throw Error(fw, "unknown kind '" + escaped(kind, true) + "' (expected encoder, fusion, action_head or end_effector)");
+    if (type.size() > kMaxTypeNameLength)
+      throw Error(fw, "type name '" + escaped(type.substr(0, 64), true) + "...' is longer than " +
+                          std::to_string(kMaxTypeNameLength) + " characters");
+    if (!is_type_name(type, kind))
+      throw Error(fw, "type name '" + escaped(type, true) + "' must be '" + kind +
+                          ".<name>', the name of ASCII letters, digits, '_', '-' and '.'");
     if (!f.create || !f.destroy) throw Error(fw, "type '" + type + "' has no create/destroy function");
+    if (f.n_params > kMaxParamsPerType)
+      throw Error(fw, "type '" + type + "' claims " + std::to_string(f.n_params) + " parameters, over the limit of " +
+                          std::to_string(kMaxParamsPerType) + " per type");
     if (f.n_params > 0 && !f.params) throw Error(fw, "type '" + type + "' lists parameters but the array is null");
+    const std::string version = read_text(f.version, kMaxTextLength, fw, "type '" + type + "': version");
+    const std::string doc = read_text(f.doc, kMaxTextLength, fw, "type '" + type + "': doc");
+    const ParamSchema schema{type, f.params, f.n_params};
+    try {
+      check_schema(schema);  // a default that does not parse would otherwise fail every block later
+    } catch (const Error& e) {
+      throw Error(fw, escaped(e.what()));
+    }
     for (const auto& e : fresh)
       if (e->info.type == type) throw Error(where, "declares type '" + type + "' twice");
     for (const auto& e : entries_)
       if (e->info.type == type)
         throw Error(where, "duplicate type '" + type + "': already registered from '" + e->info.library_path + "'");
     auto entry = std::make_unique<Entry>();
-    entry->info = PluginTypeInfo{kind, type, str_or(f.version, "?"), str_or(f.doc, ""), lib_name, path,
-                                 ParamSchema{type, f.params, f.n_params}};
+    entry->info = PluginTypeInfo{kind, type, version.empty() ? "?" : version, doc, lib_name, path, schema};
     entry->factory = &f;
     entry->library = library;
     fresh.push_back(std::move(entry));

@@ -1,5 +1,6 @@
 #include "vtla/core/rotation6d.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -21,25 +22,40 @@ Eigen::Matrix3d rotation_from_6d(const Vector6d& v, double eps) {
     os << "6D rotation is not finite: [" << v.transpose() << "]";
     throw Error("rotation_from_6d", os.str());
   }
-  const Eigen::Vector3d a1 = v.head<3>();
-  const Eigen::Vector3d a2 = v.tail<3>();
-  const double n1 = a1.norm();
-  if (n1 < eps) {
+  // Each column is scaled by its largest entry first, so that no norm or product overflows (a
+  // column of 1e200 would make norm() Inf and decode to a zero "rotation").
+  auto unit = [](const Eigen::Vector3d& a, double& norm) {
+    const double s = a.cwiseAbs().maxCoeff();
+    if (!(s > 0)) {
+      norm = 0.0;
+      return Eigen::Vector3d::Zero().eval();
+    }
+    const Eigen::Vector3d scaled = a / s;
+    const double n = scaled.norm();  // in [1, sqrt(3)]
+    norm = s * n;                    // may round to Inf for entries near DBL_MAX; only compared
+    return (scaled / n).eval();
+  };
+  double n1 = 0.0, m2 = 0.0;
+  const Eigen::Vector3d b1 = unit(v.head<3>(), n1);
+  if (!(n1 >= eps)) {
     std::ostringstream os;
-    os << "first column has norm " << n1 << " < " << eps << " (degenerate 6D rotation)";
+    os << "first column (r6d_0..r6d_2) has norm " << n1 << " < " << eps << " (degenerate 6D rotation)";
     throw Error("rotation_from_6d", os.str());
   }
   // Gram-Schmidt: b1 along a1, b2 = the part of a2 orthogonal to b1, b3 completes a right-handed frame.
-  const Eigen::Vector3d b1 = a1 / n1;
-  const Eigen::Vector3d u2 = a2 - b1.dot(a2) * b1;
-  const double n2 = u2.norm();
-  if (n2 < eps) {
+  // On unit vectors: the orthogonal part of a2 is |a2| * sine, and it must reach eps * max(1, |a2|),
+  // i.e. relative once |a2| > 1 (for a huge parallel pair the rounding residual alone would pass an
+  // absolute test and give an arbitrary b2).
+  const Eigen::Vector3d a2_unit = unit(v.tail<3>(), m2);
+  const Eigen::Vector3d u2 = a2_unit - b1.dot(a2_unit) * b1;
+  const double sine = u2.norm();
+  if (!(m2 > 0) || !(sine >= eps * std::max(1.0, 1.0 / m2))) {
     std::ostringstream os;
-    os << "second column is (nearly) parallel to the first: orthogonal part has norm " << n2 << " < "
-       << eps << " (degenerate 6D rotation)";
+    os << "second column (r6d_3..r6d_5) is (nearly) parallel to the first or too short: orthogonal part has norm "
+       << sine * m2 << " < " << eps * std::max(1.0, m2) << " (degenerate 6D rotation)";
     throw Error("rotation_from_6d", os.str());
   }
-  const Eigen::Vector3d b2 = u2 / n2;
+  const Eigen::Vector3d b2 = u2 / sine;
   Eigen::Matrix3d R;
   R.col(0) = b1;
   R.col(1) = b2;

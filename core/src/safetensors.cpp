@@ -27,9 +27,35 @@ namespace {
 
 using json = nlohmann::json;
 
-// Headers larger than this are refused before parsing (the reference implementation uses the
-// same bound): a hostile length must not make us parse or allocate gigabytes.
-constexpr uint64_t kMaxHeaderSize = 100ull * 1000 * 1000;
+// Headers larger than this are refused before parsing, on the length field alone (the mapped
+// header is not touched). The reference implementation allows 100 MB; 16 MiB holds ~150,000
+// tensor entries of ~100 bytes.
+constexpr uint64_t kMaxHeaderSize = 16ull << 20;
+// JSON values (objects, arrays, numbers, strings; keys not counted) in one header, counted while
+// before the JSON tree is built: the tree costs up to ~35 bytes per header byte ("[{},{},...]"), so
+// the byte limit alone would let 16 MiB take ~550 MB. A tensor entry is ~10 values: 10^6 is
+// ~100,000 tensors.
+constexpr uint64_t kMaxHeaderValues = 1000000;
+
+// Counts a header's JSON values on nlohmann's event stream, building nothing; stops (returns
+// false) past kMaxHeaderValues or at a syntax error, which the DOM parse then words.
+struct HeaderValueCounter : nlohmann::json_sax<json> {
+  uint64_t values = 0;
+  bool more() { return ++values <= kMaxHeaderValues; }
+  bool null() override { return more(); }
+  bool boolean(bool) override { return more(); }
+  bool number_integer(number_integer_t) override { return more(); }
+  bool number_unsigned(number_unsigned_t) override { return more(); }
+  bool number_float(number_float_t, const string_t&) override { return more(); }
+  bool string(string_t&) override { return more(); }
+  bool binary(binary_t&) override { return more(); }
+  bool start_object(std::size_t) override { return more(); }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return more(); }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+};
 
 constexpr StDtype kAllDtypes[] = {StDtype::F32, StDtype::F16, StDtype::BF16, StDtype::F64, StDtype::I64,
                                   StDtype::I32, StDtype::I8,  StDtype::U8,   StDtype::BOOL};
@@ -292,6 +318,10 @@ SafetensorsFile SafetensorsFile::open(const std::string& path) {
   json header;
   const char* hbegin = reinterpret_cast<const char*>(bytes + 8);
   try {
+    HeaderValueCounter counter;
+    if (!json::sax_parse(hbegin, hbegin + n, &counter) && counter.values > kMaxHeaderValues)
+      throw Error(path, "header holds more than " + std::to_string(kMaxHeaderValues) +
+                            " JSON values, the limit for one header (corrupt or not a safetensors file)");
     header = json::parse(hbegin, hbegin + n);
   } catch (const json::exception& e) {
     throw Error(path, std::string("header is not valid JSON: ") + e.what());

@@ -6,7 +6,8 @@ set(broken_dir ${CMAKE_CURRENT_BINARY_DIR}/broken)
 vtla_add_plugin(test_good SOURCES good_plugin.cpp OUTPUT_DIR ${good_dir} NO_INSTALL)
 
 set(broken_variants abi_version:BROKEN_ABI no_entry:BROKEN_NO_ENTRY duplicate:BROKEN_DUPLICATE
-    torch_version:BROKEN_TORCH throws:BROKEN_THROWS cxx11_abi:BROKEN_CXX11_ABI sdk_major:BROKEN_SDK)
+    torch_version:BROKEN_TORCH throws:BROKEN_THROWS cxx11_abi:BROKEN_CXX11_ABI sdk_major:BROKEN_SDK
+    factory_count:BROKEN_FACTORY_COUNT type_name:BROKEN_TYPE_NAME bad_default:BROKEN_DEFAULT)
 set(broken_targets)
 foreach(variant ${broken_variants})
   string(REPLACE ":" ";" parts ${variant})

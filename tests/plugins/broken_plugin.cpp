@@ -12,13 +12,30 @@ void never_destroy(void*) {}
 
 #if defined(BROKEN_DUPLICATE)
 const char* kType = "encoder.test_constant";  // also declared by libvtla_test_good.so
+#elif defined(BROKEN_TYPE_NAME)
+const char* kType = "encoder.test\x1b[2J\nbroken";  // a terminal escape (clear screen) and a newline
 #else
 const char* kType = "encoder.test_broken";
 #endif
 
+#if defined(BROKEN_DEFAULT)
+// An int whose default is not an int: every block using the type would fail on it later.
+const VtlaParamSpec kParams[] = {{"width", "int", "four", "token width", 0u, 0.0, 0.0, nullptr}};
+constexpr uint32_t kParamCount = 1;
+#else
+const VtlaParamSpec* const kParams = nullptr;
+constexpr uint32_t kParamCount = 0;
+#endif
+
 const VtlaFactory kFactories[] = {
-    {sizeof(VtlaFactory), "encoder", kType, "0.0.1", "broken on purpose", nullptr, 0, &never_create, &never_destroy},
+    {sizeof(VtlaFactory), "encoder", kType, "0.0.1", "broken on purpose", kParams, kParamCount, &never_create, &never_destroy},
 };
+
+#if defined(BROKEN_FACTORY_COUNT)
+constexpr uint32_t kFactoryCount = 1000000;  // the array holds one
+#else
+constexpr uint32_t kFactoryCount = 1;
+#endif
 
 #if defined(BROKEN_ABI)
 constexpr uint32_t kAbi = 99;
@@ -42,7 +59,7 @@ constexpr const char* kSdk = VTLA_SDK_VERSION;
 #endif
 
 const VtlaPluginDescriptor kDescriptor = {sizeof(VtlaPluginDescriptor), kAbi, VTLA_PLUGIN_API_VERSION, kSdk, kTorch,
-                                          kCxx11, "broken", kFactories, 1};
+                                          kCxx11, "broken", kFactories, kFactoryCount};
 }  // namespace
 
 #if defined(BROKEN_NO_ENTRY)

@@ -142,11 +142,37 @@ TEST(PluginLoader, RefusesCxx11AbiAndSdkMajorMismatch) {
   EXPECT_NE(msg.find("SDK version '7.0.0', this SDK is " VTLA_SDK_VERSION), std::string::npos) << msg;
 }
 
+TEST(PluginLoader, RefusesADescriptorClaimingAMillionFactories) {
+  vtla::PluginRegistry reg;
+  std::string msg = error_of([&] { reg.load_library(broken("factory_count")); });
+  EXPECT_NE(msg.find("libvtla_broken_factory_count.so"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("descriptor claims 1000000 factories, over the limit of 256 per library"), std::string::npos) << msg;
+  EXPECT_TRUE(reg.types().empty());
+}
+
+TEST(PluginLoader, RefusesATypeNameWithControlCharactersAndEscapesIt) {
+  vtla::PluginRegistry reg;
+  std::string msg = error_of([&] { reg.load_library(broken("type_name")); });
+  EXPECT_NE(msg.find("libvtla_broken_type_name.so"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("type name 'encoder.test\\x1b[2J\\x0abroken' must be 'encoder.<name>'"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find_first_of("\x1b\n"), std::string::npos) << "raw control characters in: " << msg;
+  EXPECT_TRUE(reg.types().empty());
+}
+
+TEST(PluginLoader, RefusesADefaultThatDoesNotParseNamingPluginParamAndDefault) {
+  vtla::PluginRegistry reg;
+  std::string msg = error_of([&] { reg.load_library(broken("bad_default")); });
+  EXPECT_NE(msg.find("libvtla_broken_bad_default.so"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("encoder.test_broken: parameter 'width' (int): default \"four\" does not parse"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("expected int, got \"four\""), std::string::npos) << msg;
+  EXPECT_TRUE(reg.types().empty());
+}
+
 TEST(PluginLoader, ScanKeepsGoingAndCollectsDiagnostics) {
   vtla::PluginRegistry reg;
   reg.load_library(kGood);
   EXPECT_EQ(reg.scan_directory(VTLA_TEST_BROKEN_DIR), 0);  // every broken library refused
-  EXPECT_EQ(reg.diagnostics().size(), 7u);
+  EXPECT_EQ(reg.diagnostics().size(), 10u);
   EXPECT_EQ(reg.types().size(), 1u);
 }
 

@@ -175,23 +175,58 @@ std::vector<EffectorCommand> ArmEffector::decode_chunk(const Eigen::MatrixXd& ac
   }
 
   std::vector<EffectorCommand> out(poses.size());
-  Eigen::VectorXd seed = current.arm_q;  // then each step's solution: commands stay on one IK branch
+  // IK seeds: the measured joints, clamped into the URDF limits (so that even a "hold" command is
+  // inside them), then each converged step's solution, so that a chunk stays on one IK branch.
+  Eigen::VectorXd seed = chain_.clamp(current.arm_q);
   for (size_t k = 0; k < poses.size(); ++k) {
     EffectorCommand& cmd = out[k];
-    cmd.tool_pose = poses[k].pose;
+    cmd.target_pose = poses[k].pose;
+    cmd.tool_pose = cmd.target_pose;
     cmd.clamped = poses[k].clamped;
     decode_tail(actions.row(static_cast<Eigen::Index>(k)).tail(tail_dim_).transpose(), cmd);
-    if (ik) {
-      const IkResult r = chain_.inverse(cmd.tool_pose, seed, ik_);
-      // arm_q is always filled: the solution, the solver's best effort, or (when it gave none)
-      // the seed, i.e. "hold"; ik_converged tells which.
-      cmd.arm_q = r.q.size() == chain_.dof() ? r.q : seed;
-      cmd.ik_converged = r.converged;
-      // A failed solve keeps the last good seed so one unreachable step does not derail the rest.
-      if (r.converged) seed = r.q;
-    }
+    if (ik) solve_step(cmd, seed);
+    check_command(cmd, k);
   }
   return out;
+}
+
+void ArmEffector::solve_step(EffectorCommand& cmd, Eigen::VectorXd& seed) const {
+  const IkResult r = chain_.inverse(cmd.target_pose, seed, ik_);
+  cmd.ik_converged = r.converged;
+  Eigen::VectorXd q = r.q.size() == chain_.dof() && r.q.allFinite() ? r.q : seed;
+  Eigen::Isometry3d reached = chain_.forward(q);
+  if (r.converged) {
+    seed = q;  // tool_pose stays the exact target; FK(q) is within the IK tolerances of it
+  } else {
+    // Unreachable from the seed (out of reach, or blocked by the joint limits): the solver's best
+    // effort when it keeps the TCP in the workspace, else hold the seed. tool_pose then reports where
+    // these joints really put the tool, never the unreachable target. A failed step keeps the last
+    // good seed so that one unreachable step does not derail the rest of the chunk.
+    if (!in_workspace(reached.translation(), ik_.position_tolerance)) {
+      q = seed;
+      reached = chain_.forward(q);
+    }
+    cmd.tool_pose = reached;
+  }
+  cmd.arm_q = q;
+  cmd.ik_position_error = (reached.translation() - cmd.target_pose.translation()).norm();
+  cmd.ik_rotation_error = Eigen::AngleAxisd(reached.linear().transpose() * cmd.target_pose.linear()).angle();
+}
+
+bool ArmEffector::in_workspace(const Eigen::Vector3d& p, double tolerance) const {
+  return (p.array() >= workspace_.min.array() - tolerance).all() && (p.array() <= workspace_.max.array() + tolerance).all();
+}
+
+void ArmEffector::check_command(const EffectorCommand& cmd, size_t step) const {
+  // Defence in depth: every value was clamped or solved from finite input, so this never fires
+  // unless a change upstream breaks that; a non-finite command must not reach a robot.
+  const char* bad = nullptr;
+  if (!cmd.tool_pose.matrix().allFinite()) bad = "tool_pose";
+  else if (!cmd.target_pose.matrix().allFinite()) bad = "target_pose";
+  else if (!cmd.arm_q.allFinite()) bad = "arm_q";
+  else if (!cmd.effector_q.allFinite()) bad = "effector_q";
+  else if (!std::isfinite(cmd.gripper_width)) bad = "gripper_width";
+  if (bad) throw Error(type_ + ": decode", "action step " + std::to_string(step) + ": the command's " + bad + " is not finite");
 }
 
 Eigen::VectorXd ArmEffector::encode_action(const EffectorCommand& target, const RobotState& reference) const {

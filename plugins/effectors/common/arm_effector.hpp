@@ -27,10 +27,11 @@
       .doc("proprioception: eef = [x, y, z, r6d, effector]; joint = arm joints + effector joints"),                      \
   vtla::Param("relative_to", "choice").def("chunk_start").choices("chunk_start|previous")                                  \
       .doc("chunk_start: every step relative to the pose when the chunk was predicted; previous: to the step before"),   \
-  vtla::Param("workspace_min", "float_list").def("[-0.95, -0.95, 0.0]")                                                    \
-      .doc("lower corner [x, y, z] (m, root frame) the TCP is clamped to; z = 0 keeps it above the mounting plane"),     \
-  vtla::Param("workspace_max", "float_list").def("[0.95, 0.95, 1.1]")                                                     \
-      .doc("upper corner [x, y, z] (m, root frame); the default bounds a UR5 + tool's reach"),                           \
+  vtla::Param("workspace_min", "float_list").def("[0.15, -0.4, 0.0]")                                                      \
+      .doc("lower corner [x, y, z] (m, root frame) the TCP is clamped to; the default box, in front of the base (+x), "   \
+           "is reachable tool-down everywhere by the UR5 with either effector; z = 0 is the mounting plane"),             \
+  vtla::Param("workspace_max", "float_list").def("[0.65, 0.4, 0.35]")                                                     \
+      .doc("upper corner [x, y, z] (m, root frame); set both corners for another robot or mounting"),                   \
   vtla::Param("solve_ik", "bool").def("true")                                                                              \
       .doc("also fill arm_q by damped-least-squares IK (seeded with the current arm_q, then the previous step); "         \
            "false when a Cartesian controller takes tool_pose"),                                                          \
@@ -84,6 +85,12 @@ class ArmEffector : public EndEffector {
 
   // decode() and decode_poses(): the chunk's poses from `current`, IK when `ik`.
   std::vector<EffectorCommand> decode_chunk(const Eigen::MatrixXd& actions, const RobotState& current, bool ik) const;
+  // IK for one decoded step (see EffectorCommand): fills arm_q, ik_converged, the IK errors and,
+  // when IK fails, tool_pose = FK(arm_q). `seed` moves on to the solution when it converged.
+  void solve_step(EffectorCommand& cmd, Eigen::VectorXd& seed) const;
+  bool in_workspace(const Eigen::Vector3d& p, double tolerance) const;
+  // An Error naming the step when any value of the command is not finite.
+  void check_command(const EffectorCommand& cmd, size_t step) const;
   // Checks sizes and finiteness of a state; `need_effector`: effector_q must be present.
   void check_state(const RobotState& state, bool need_effector, const std::string& what) const;
   // Location of a config key, for error context ("file.yaml:4:3: tip_link").

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "data/atomic_dir.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::data {
@@ -19,7 +20,11 @@ namespace fs = std::filesystem;
 AtomicFile::AtomicFile(std::string target, const std::string& suffix) : target_(std::move(target)) {
   const fs::path t(target_);
   const fs::path dir = t.has_parent_path() ? t.parent_path() : fs::path(".");
-  std::string pattern = (dir / ("." + t.filename().string() + ".tmp.XXXXXX" + suffix)).string();
+  // Temp files of writers of this target that died (a kill mid-write) are removed first: their names
+  // carry their pid (data/atomic_dir.hpp, remove_abandoned_temps).
+  const std::string prefix = "." + t.filename().string() + ".tmp-";
+  remove_abandoned_temps(dir, prefix);
+  std::string pattern = (dir / (prefix + std::to_string(::getpid()) + "-XXXXXX" + suffix)).string();
   std::vector<char> buf(pattern.begin(), pattern.end());
   buf.push_back('\0');
   const int fd = ::mkstemps(buf.data(), static_cast<int>(suffix.size()));

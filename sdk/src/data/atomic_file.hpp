@@ -7,8 +7,9 @@ namespace vtla::data {
 
 class AtomicFile {
  public:
-  // Creates the (empty) temp file ".<name>.tmp.XXXXXX<suffix>" beside `target`. The suffix lets
-  // writers that choose a format by extension (OpenCV's VideoWriter) see the right one.
+  // Creates the (empty) temp file ".<name>.tmp-<pid>-XXXXXX<suffix>" beside `target`, after removing
+  // the temp files that writers of the same target left when they died. The suffix lets writers
+  // that choose a format by extension (OpenCV's VideoWriter) see the right one.
   explicit AtomicFile(std::string target, const std::string& suffix = "");
   ~AtomicFile();  // removes the temp file unless commit() succeeded
   AtomicFile(const AtomicFile&) = delete;

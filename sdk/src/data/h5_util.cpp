@@ -105,6 +105,15 @@ Hid open_attr(hid_t obj, const char* name, const std::string& file, const std::s
   }
   Hid attr(H5Aopen(obj, name, H5P_DEFAULT));
   if (!attr.valid()) fail(file, where, std::string("cannot open attribute '") + name + "'");
+  // Every attribute of the format holds one value, and the readers read into room for one: an
+  // attribute with an array dataspace would have H5Aread write past that room (and leak all
+  // but the first of its variable-length strings).
+  Hid space(H5Aget_space(attr.get()));
+  const hssize_t n = space.valid() ? H5Sget_simple_extent_npoints(space.get()) : -1;
+  if (n != 1)
+    throw Error(file + ":" + where, std::string("attribute '") + name + "' holds " +
+                                        (n < 0 ? std::string("an unreadable number of") : std::to_string(n)) +
+                                        " values, expected one");
   return attr;
 }
 
@@ -244,6 +253,51 @@ std::vector<int64_t> shape_of(hid_t ds) {
   return {dims.begin(), dims.end()};
 }
 
+// An array is read whole into memory, so its size is checked before allocating: a file can claim
+// 2^40 elements in a few KB (a chunked dataset never written). The largest real array, an episode's
+// camera frames, is ~0.6 GB at 3,000 frames of 256x256 RGB.
+constexpr uint64_t kMaxDatasetBytes = 4ull << 30;
+
+// The element count of `shape` when it and its byte size (elem_size each) are within the limit.
+uint64_t checked_elements(const std::vector<int64_t>& shape, size_t elem_size, const std::string& file,
+                          const std::string& path) {
+  uint64_t n = 1, bytes = 0;
+  bool overflow = false;
+  for (int64_t d : shape) overflow = overflow || d < 0 || __builtin_mul_overflow(n, static_cast<uint64_t>(d), &n);
+  overflow = overflow || __builtin_mul_overflow(n, static_cast<uint64_t>(elem_size), &bytes);
+  if (overflow || bytes > kMaxDatasetBytes)
+    throw Error(file + ":" + path, "refused: shape " + shape_string(shape) + " is " +
+                                       (overflow ? std::string("over 2^64") : std::to_string(n)) + " elements (" +
+                                       std::to_string(elem_size) + " bytes each in memory), over the " +
+                                       std::to_string(kMaxDatasetBytes) + "-byte limit for one array read whole");
+  return n;
+}
+
+// libhdf5 trusts a contiguous dataset's address and reads through bad pointers when the data it
+// names lies past the end of the file (a truncated or hand-edited file): check the extent first.
+void check_contiguous_extent(hid_t ds, uint64_t n, size_t file_elem_size, const std::string& file,
+                             const std::string& path) {
+  Hid dcpl(H5Dget_create_plist(ds));
+  if (!dcpl.valid() || H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS) return;
+  const haddr_t offset = H5Dget_offset(ds);
+  if (offset == HADDR_UNDEF) return;  // never written: reads as the fill value
+  uint64_t bytes = 0, end = 0;
+  const bool too_big = __builtin_mul_overflow(n, static_cast<uint64_t>(file_elem_size), &bytes);
+  // The layout message records the storage size separately from the shape; libhdf5 sizes its
+  // buffers from one and copies by the other.
+  const hsize_t storage = H5Dget_storage_size(ds);
+  if (too_big || storage != bytes)
+    throw Error(file + ":" + path, "refused: the dataset's storage holds " + std::to_string(storage) +
+                                       " bytes, its shape and type need " + std::to_string(bytes) + " (corrupt)");
+  Hid fid(H5Iget_file_id(ds));
+  hsize_t file_size = 0;
+  if (!fid.valid() || H5Fget_filesize(fid.get(), &file_size) < 0) fail(file, path, "cannot read the file size");
+  if (__builtin_add_overflow(static_cast<uint64_t>(offset), bytes, &end) || end > file_size)
+    throw Error(file + ":" + path, "refused: the dataset's " + std::to_string(bytes) + " bytes at offset " +
+                                       std::to_string(offset) + " lie past the end of the " +
+                                       std::to_string(file_size) + "-byte file (truncated or corrupt)");
+}
+
 template <typename T>
 std::vector<int64_t> read_impl(hid_t parent, const std::string& name, std::vector<T>& out, hid_t mem_type,
                                bool allow_float, const std::string& file, const std::string& where) {
@@ -254,8 +308,8 @@ std::vector<int64_t> read_impl(hid_t parent, const std::string& name, std::vecto
   if (cls != H5T_INTEGER && !(allow_float && cls == H5T_FLOAT))
     throw Error(file + ":" + path, allow_float ? "expected a numeric dataset" : "expected an integer (uint8) dataset");
   std::vector<int64_t> shape = shape_of(ds.get());
-  int64_t n = 1;
-  for (int64_t d : shape) n *= d;
+  const uint64_t n = checked_elements(shape, sizeof(T), file, path);
+  check_contiguous_extent(ds.get(), n, H5Tget_size(ftype.get()), file, path);
   out.resize(static_cast<size_t>(n));
   if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail(file, path, "cannot read dataset");

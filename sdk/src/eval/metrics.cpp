@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 
+#include "data/atomic_file.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::eval {
@@ -140,25 +141,24 @@ std::string summary_markdown(const std::vector<EpisodeMetrics>& rows, const std:
 }
 
 void write_text_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw Error(path, std::string("cannot create temp file: ") + std::strerror(errno));
+  // A uniquely named hidden temp file beside the target (data/atomic_file.hpp): two writers of one
+  // path never share a temp file, and the temps of killed writers are removed by the next write.
+  data::AtomicFile out(path);
+  const int fd = ::open(out.temp_path().c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0) throw Error(path, std::string("cannot open temp file: ") + std::strerror(errno));
   size_t done = 0;
   while (done < text.size()) {
     const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0 && errno == EINTR) continue;
     if (w < 0) {
       const int e = errno;
       ::close(fd);
-      ::unlink(tmp.c_str());
       throw Error(path, std::string("write failed: ") + std::strerror(e));
     }
     done += static_cast<size_t>(w);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    throw Error(path, std::string("could not be written: ") + std::strerror(e));
-  }
+  if (::close(fd) != 0) throw Error(path, std::string("could not be written: ") + std::strerror(errno));
+  out.commit();  // fsync, rename, fsync of the folder
 }
 
 }  // namespace vtla::eval

@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "data/atomic_file.hpp"
+#include "data/atomic_dir.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/safetensors.hpp"
 #include "vtla/objtac/format.hpp"
@@ -74,24 +74,29 @@ void write_objtac_trial(const std::string& object_dir, int64_t k, const ObjTacTr
   const fs::path dir = fs::path(object_dir) / ("trial_" + std::to_string(k));
   check_trial(trial, dir.string());
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(dir.string(), "cannot create folder: " + ec.message());
+  fs::create_directories(object_dir, ec);
+  if (ec) throw Error(object_dir, "cannot create folder: " + ec.message());
+  // The three files are written into a temp folder beside the trial, which then replaces it in one
+  // step (data/atomic_dir.hpp): a listing never shows a trial with a file missing or with files of
+  // two versions.
+  data::AtomicDir out(dir.string());
+  const fs::path tmp = out.temp_path();
 
   const TactileStream& tac = trial.tactile;
-  write_safetensors((dir / "tactile.safetensors").string(),
+  write_safetensors((tmp / "tactile.safetensors").string(),
                     {{"timestamps", StDtype::F64, {static_cast<int64_t>(tac.timestamps.size())}, tac.timestamps.data(),
                       tac.timestamps.size() * sizeof(double)},
                      {"forces", StDtype::F32, tac.forces.shape, tac.forces.data.data(), tac.forces.data.size() * sizeof(float)}},
                     {{"format", "vtla-objtac"}, {"version", "1"}, {"units", "N"}});
-  write_timestamps((dir / "video_timestamps.safetensors").string(), trial.video_timestamps);
+  write_timestamps((tmp / "video_timestamps.safetensors").string(), trial.video_timestamps);
 
-  // OpenCV picks the container from the extension, so the temp name ends in ".mp4" too.
+  // OpenCV picks the container from the extension.
   const std::string video_path = (dir / "video.mp4").string();
-  data::AtomicFile out(video_path, ".mp4");
+  const std::string video_temp = (tmp / "video.mp4").string();
   const int H = static_cast<int>(trial.video.shape[1]);
   const int W = static_cast<int>(trial.video.shape[2]);
   {
-    cv::VideoWriter writer(out.temp_path(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), trial.video_fps, cv::Size(W, H), true);
+    cv::VideoWriter writer(video_temp, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), trial.video_fps, cv::Size(W, H), true);
     if (!writer.isOpened()) throw Error(video_path, "OpenCV VideoWriter cannot open an mp4v stream (is FFmpeg support built in?)");
     cv::Mat bgr;
     for (int64_t i = 0; i < trial.video.shape[0]; ++i) {
@@ -101,7 +106,7 @@ void write_objtac_trial(const std::string& object_dir, int64_t k, const ObjTacTr
     }
     writer.release();
   }
-  if (fs::file_size(out.temp_path(), ec) == 0 || ec) throw Error(video_path, "OpenCV wrote an empty video");
+  if (fs::file_size(video_temp, ec) == 0 || ec) throw Error(video_path, "OpenCV wrote an empty video");
   out.commit();
 }
 

@@ -3,11 +3,10 @@
 //   weights.safetensors       every module's tensors, "encoders.N.", "fusion.", "action_head."
 //   norm_stats.safetensors    when the policy has statistics
 //   assets/                   the files the config names (URDF, tokenizer, sensor layouts)
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 
+#include "data/atomic_dir.hpp"
 #include "policy/policy_impl.hpp"
 #include "vtla/core/config_dirs.hpp"
 #include "vtla/core/error.hpp"
@@ -80,12 +79,12 @@ std::vector<std::pair<std::string, std::string>> collect_assets(const ConfigNode
 void Policy::save(const std::string& dir) const {
   const fs::path target = fs::path(dir).lexically_normal();
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const std::string tag = "." + target.filename().string() + ".tmp-" + std::to_string(::getpid());
-  const fs::path tmp = parent / tag;
-  std::error_code ec;
   try {
     fs::create_directories(parent);
-    fs::remove_all(tmp, ec);
+    // Built under a hidden temp name beside the target and swapped into place in one step: a
+    // reader (or a kill) sees the whole old directory or the whole new one (data/atomic_dir.hpp).
+    data::AtomicDir out(target.string());
+    const fs::path tmp = out.temp_path();
     fs::create_directories(tmp / "assets");
     ConfigNode cfg = impl_->config;
     std::map<std::string, std::string> copied;  // asset name -> source
@@ -105,20 +104,10 @@ void Policy::save(const std::string& dir) const {
     save_tensors((tmp / "weights.safetensors").string(), state_dict(),
                  {{"format", "vtla-policy"}, {"version", "1"}, {"name", impl_->composition.name()}});
     if (impl_->stats) impl_->stats->save((tmp / "norm_stats.safetensors").string());
-    if (fs::exists(target)) {
-      const fs::path old = parent / ("." + target.filename().string() + ".old-" + std::to_string(::getpid()));
-      fs::remove_all(old, ec);
-      fs::rename(target, old);
-      fs::rename(tmp, target);
-      fs::remove_all(old, ec);
-    } else {
-      fs::rename(tmp, target);
-    }
+    out.commit();
   } catch (const fs::filesystem_error& e) {
-    fs::remove_all(tmp, ec);
     throw Error("saving policy to " + dir, e.what());
   } catch (const Error& e) {
-    fs::remove_all(tmp, ec);
     throw e.with_context("saving policy to " + dir);
   }
 }

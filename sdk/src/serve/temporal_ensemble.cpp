@@ -68,6 +68,7 @@ EffectorCommand blend_commands(const std::vector<EffectorCommand>& commands, con
   out.tool_pose = Eigen::Isometry3d::Identity();
   out.tool_pose.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
   out.tool_pose.translation() = p;
+  out.target_pose = out.tool_pose;  // the blend is the new target; a blend of arm_q reaches it only approximately
   out.gripper_width = g;
   return out;
 }

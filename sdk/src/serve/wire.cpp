@@ -3,6 +3,7 @@
 // claiming 4 billion entries costs nothing) and every limit is checked as the parser walks.
 #include "vtla/serve/wire.hpp"
 
+#include <cstring>
 #include <limits>
 
 #include <msgpack.hpp>
@@ -200,13 +201,26 @@ void lift_numpy(WireValue& v, const std::string& path) {
   for (auto& [k, child] : v.map) lift_numpy(child, path.empty() ? k : path + "/" + k);
 }
 
-void pack(msgpack::packer<msgpack::sbuffer>& pk, const WireValue& v) {
+// A float64 (0xcb + big-endian IEEE bits) whatever its value. msgpack-cxx's pack_double writes a
+// double with an integral value as an integer (2.0 arrives as 2, -0.0 as 0), so a client would see
+// the type of a float field change with its value.
+void pack_float64(msgpack::sbuffer& out, double d) {
+  uint64_t bits = 0;
+  std::memcpy(&bits, &d, sizeof bits);
+  char buf[9];
+  buf[0] = static_cast<char>(0xcbu);
+  for (int i = 0; i < 8; ++i) buf[1 + i] = static_cast<char>(bits >> (56 - 8 * i));
+  out.write(buf, sizeof buf);
+}
+
+// `pk` packs into `out`; both are passed so that floats can be written without pack_double.
+void pack(msgpack::sbuffer& out, msgpack::packer<msgpack::sbuffer>& pk, const WireValue& v) {
   using K = WireValue::Kind;
   switch (v.kind) {
     case K::Nil: pk.pack_nil(); break;
     case K::Bool: v.boolean ? pk.pack_true() : pk.pack_false(); break;
     case K::Int: pk.pack_int64(v.integer); break;
-    case K::Float: pk.pack_double(v.real); break;
+    case K::Float: pack_float64(out, v.real); break;
     case K::String:
       pk.pack_str(static_cast<uint32_t>(v.text.size()));
       pk.pack_str_body(v.text.data(), static_cast<uint32_t>(v.text.size()));
@@ -217,14 +231,14 @@ void pack(msgpack::packer<msgpack::sbuffer>& pk, const WireValue& v) {
       break;
     case K::List:
       pk.pack_array(static_cast<uint32_t>(v.list.size()));
-      for (const WireValue& x : v.list) pack(pk, x);
+      for (const WireValue& x : v.list) pack(out, pk, x);
       break;
     case K::Map:
       pk.pack_map(static_cast<uint32_t>(v.map.size()));
       for (const auto& [k, x] : v.map) {
         pk.pack_str(static_cast<uint32_t>(k.size()));
         pk.pack_str_body(k.data(), static_cast<uint32_t>(k.size()));
-        pack(pk, x);
+        pack(out, pk, x);
       }
       break;
     case K::Array: {  // openpi's form: bin keys, as Python packs b"__ndarray__"
@@ -359,7 +373,7 @@ WireValue decode_msgpack(const void* data, size_t size, const WireLimits& limits
 std::string encode_msgpack(const WireValue& value) {
   msgpack::sbuffer buffer;
   msgpack::packer<msgpack::sbuffer> pk(buffer);
-  pack(pk, value);
+  pack(buffer, pk, value);
   return std::string(buffer.data(), buffer.size());
 }
 

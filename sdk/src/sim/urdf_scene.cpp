@@ -2,20 +2,15 @@
 // fixed joints into their parents, which would erase the tactile pad links the sensing needs. The
 // URDF text is given MuJoCo's <mujoco><compiler .../></mujoco> extension element and compiled
 // from memory under the file's name, so errors still name the file.
-#include <fstream>
-#include <sstream>
-
 #include "vtla/core/error.hpp"
+#include "vtla/core/urdf_limits.hpp"
 #include "vtla/sim/sim.hpp"
 
 namespace vtla::sim {
 
 Scene Scene::load_urdf(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot open the URDF file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  std::string text = buf.str();
+  std::string text = read_urdf_file(path);
+  check_urdf_limits(text, path);  // before MuJoCo's XML parser builds a DOM node per element
   if (text.find("<mujoco") == std::string::npos) {
     size_t robot = text.find("<robot");
     size_t close = robot == std::string::npos ? robot : text.find('>', robot);

@@ -6,12 +6,18 @@
 #include <fstream>
 #include <sstream>
 
+#include "vtla/core/bounded_read.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/tactile/tactile.hpp"
 
 namespace vtla::tactile {
 
 namespace {
+
+// A forces CSV holds one row per taxel: a 10^5-taxel layout is ~4 MB. The file is refused on its
+// size before it is read, and on its line count (blank lines included) while it is parsed.
+constexpr uint64_t kMaxForcesCsvBytes = 16ull << 20;
+constexpr int kMaxForcesCsvLines = 1000000;
 
 std::string trim(const std::string& s) {
   size_t b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
@@ -40,7 +46,9 @@ TactileFrame parse_forces_csv(const std::string& text, const std::string& name, 
   int lineno = 0;
   bool header = false;
   while (std::getline(in, line)) {
-    ++lineno;
+    if (++lineno > kMaxForcesCsvLines)
+      throw Error(name, "refused: more than " + std::to_string(kMaxForcesCsvLines) +
+                            " lines, the limit for one forces CSV (one row per taxel)");
     const std::string at = name + ":" + std::to_string(lineno);
     if (trim(line).empty()) continue;
     std::vector<std::string> f = split_fields(line);
@@ -100,11 +108,9 @@ TactileFrame parse_forces_csv(const std::string& text, const std::string& name, 
 }
 
 TactileFrame read_forces_csv(const std::string& path, const TactileLayout& layout) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "cannot open forces CSV");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_forces_csv(s.str(), path, layout);
+  const std::optional<std::string> text = read_file_bounded(path, kMaxForcesCsvBytes, path, "one forces CSV");
+  if (!text) throw Error(path, "cannot open forces CSV");
+  return parse_forces_csv(*text, path, layout);
 }
 
 }  // namespace vtla::tactile

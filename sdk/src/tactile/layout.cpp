@@ -11,6 +11,13 @@ namespace vtla::tactile {
 
 namespace {
 
+// Bounds on what a layout may claim, checked before anything of that size is allocated: the
+// shipped hand has 824 taxels on a 37 x 24 canvas. Each pad's grid and offset have their own
+// bounds below; together they could still ask for billions of canvas cells or taxels.
+constexpr size_t kMaxPads = 256;                       // names are checked pairwise for duplicates
+constexpr int64_t kMaxTaxels = int64_t{1} << 16;       // all pads together
+constexpr int64_t kMaxCanvasCells = int64_t{1} << 20;  // rows x cols of the stitched canvas
+
 // Unknown keys are errors: a misspelt `pich_mm` must not silently fall back to a default.
 void check_keys(const ConfigNode& node, const std::set<std::string>& allowed, const std::string& what) {
   if (!node.is_map()) throw Error(node.loc().str(), what + " must be a map");
@@ -116,22 +123,36 @@ TactileLayout TactileLayout::from_config(const ConfigNode& root) {
 
   const ConfigNode& pads = root.at("pads");
   if (!pads.is_sequence() || pads.size() == 0) throw Error(pads.loc().str(), "pads must be a non-empty list");
+  if (pads.size() > kMaxPads)
+    throw Error(pads.loc().str(), std::to_string(pads.size()) + " pads, above the limit of " + std::to_string(kMaxPads));
   int rows = 0, cols = 0;
+  int64_t taxels = 0;
   for (size_t i = 0; i < pads.size(); ++i) {
     PadGeometry p = read_pad(pads[i], i);
     if (L.pad_index(p.name) >= 0) throw Error(pads[i].at("name").loc().str(), "duplicate pad '" + p.name + "'");
+    taxels += p.taxels();
+    if (taxels > kMaxTaxels)
+      throw Error(pads[i].at("grid").loc().str(), "pad '" + p.name + "' brings the layout to " + std::to_string(taxels) +
+                                                      " taxels, above the limit of " + std::to_string(kMaxTaxels));
     rows = std::max(rows, p.row0 + p.rows);
     cols = std::max(cols, p.col0 + p.cols);
     L.pads.push_back(p);
   }
-  if (const ConfigNode* c = root.find("canvas")) {
-    std::vector<int64_t> rc = int_pair(*c, "canvas");
+  const ConfigNode* canvas = root.find("canvas");
+  if (canvas) {
+    std::vector<int64_t> rc = int_pair(*canvas, "canvas");
     if (rc[0] < rows || rc[1] < cols)
-      throw Error(c->loc().str(), "canvas [" + std::to_string(rc[0]) + ", " + std::to_string(rc[1]) +
-                                      "] does not hold every pad (needs at least [" + std::to_string(rows) + ", " +
-                                      std::to_string(cols) + "])");
+      throw Error(canvas->loc().str(), "canvas [" + std::to_string(rc[0]) + ", " + std::to_string(rc[1]) +
+                                           "] does not hold every pad (needs at least [" + std::to_string(rows) + ", " +
+                                           std::to_string(cols) + "])");
+    if (rc[0] > kMaxCanvasCells || rc[1] > kMaxCanvasCells || rc[0] * rc[1] > kMaxCanvasCells)
+      throw Error(canvas->loc().str(), "canvas [" + std::to_string(rc[0]) + ", " + std::to_string(rc[1]) +
+                                           "] is above the limit of " + std::to_string(kMaxCanvasCells) + " cells");
     rows = static_cast<int>(rc[0]);
     cols = static_cast<int>(rc[1]);
+  } else if (static_cast<int64_t>(rows) * cols > kMaxCanvasCells) {
+    throw Error(pads.loc().str(), "the pads span a canvas of [" + std::to_string(rows) + ", " + std::to_string(cols) +
+                                      "], above the limit of " + std::to_string(kMaxCanvasCells) + " cells");
   }
   L.canvas_rows = rows;
   L.canvas_cols = cols;

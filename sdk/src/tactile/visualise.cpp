@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "data/atomic_file.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/tactile/tactile.hpp"
 
@@ -47,22 +48,20 @@ void write_png(const std::string& path, const Image& image) {
     bgr = src;
   std::vector<uint8_t> bytes;
   if (!cv::imencode(".png", bgr, bytes)) throw Error(path, "PNG encoding failed");
-  // Atomic: a temp file beside the target, fsync, rename; nothing half-written is ever visible.
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error(path, "cannot create " + tmp);
+  // Atomic: a hidden temp file beside the target, fsync, rename (data/atomic_file.hpp); nothing
+  // half-written is ever visible, and the temps of killed writers are removed by the next write.
+  data::AtomicFile out(path);
+  int fd = ::open(out.temp_path().c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0) throw Error(path, "cannot open " + out.temp_path());
   size_t done = 0;
   while (done < bytes.size()) {
     ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n <= 0) break;
     done += static_cast<size_t>(n);
   }
-  bool ok = done == bytes.size() && ::fsync(fd) == 0;
-  ok = (::close(fd) == 0) && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error(path, "cannot write PNG");
-  }
+  const bool ok = ::close(fd) == 0 && done == bytes.size();
+  if (!ok) throw Error(path, "cannot write PNG");
+  out.commit();
 }
 
 }  // namespace vtla::tactile

@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "data/atomic_dir.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/tensor_io.hpp"
 #include "vtla/eval/metrics.hpp"
@@ -80,10 +81,8 @@ std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& p
     }
     eval::write_text_atomic((tmp / "trainer_state.yaml").string(),
                             "# Written by vtla train: resume continues after this step.\nstep: " + std::to_string(step) + "\n");
-    fsync_dir(tmp);
-    if (fs::exists(final_dir)) fs::remove_all(final_dir);
-    fs::rename(tmp, final_dir);
-    fsync_dir(root);
+    // Into place in one step, also over an existing folder of the same step (data/atomic_dir.hpp).
+    data::replace_dir(tmp, final_dir);
     // `last` -> <step>, replaced atomically (a new link renamed over the old).
     const fs::path link_tmp = root / (".last-" + std::to_string(::getpid()));
     fs::remove(link_tmp, ec);
@@ -107,8 +106,13 @@ std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& p
     if (is_step_name(n) && entry.is_directory()) steps.push_back(std::stoll(n));
   }
   std::sort(steps.rbegin(), steps.rend());
-  for (size_t i = static_cast<size_t>(std::max<int64_t>(keep, 1)); i < steps.size(); ++i)
-    fs::remove_all(root / std::to_string(steps[i]), ec);
+  // Each pruned folder is first renamed to a temp name, so a kill mid-removal leaves no step
+  // folder with only some of its files (remove_stale_temporaries finishes the removal).
+  for (size_t i = static_cast<size_t>(std::max<int64_t>(keep, 1)); i < steps.size(); ++i) {
+    const fs::path doomed = root / (".tmp-" + std::to_string(steps[i]) + "-" + std::to_string(::getpid()) + "-pruned");
+    fs::rename(root / std::to_string(steps[i]), doomed, ec);
+    if (!ec) fs::remove_all(doomed, ec);
+  }
   return final_dir.string();
 }
 
@@ -132,7 +136,9 @@ int remove_stale_temporaries(const std::string& run_dir) {
   std::vector<fs::path> stale;
   for (const auto& entry : fs::directory_iterator(root, ec)) {
     const std::string n = entry.path().filename().string();
-    if (n.rfind(".tmp-", 0) == 0 || n.rfind(".last-", 0) == 0) stale.push_back(entry.path());
+    // ".tmp-<step>-<pid>" folders, "..tmp-<step>-<pid>.tmp-..." (Policy::save's own temp inside a
+    // checkpoint write) and ".last-<pid>" links.
+    if (n.rfind(".tmp-", 0) == 0 || n.rfind("..tmp-", 0) == 0 || n.rfind(".last-", 0) == 0) stale.push_back(entry.path());
   }
   int removed = 0;
   for (const fs::path& p : stale) removed += fs::remove_all(p, ec) > 0 ? 1 : 0;

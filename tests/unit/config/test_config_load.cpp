@@ -138,7 +138,7 @@ TEST(ConfigLimits, AnAliasBombAndDeepNestingAreRefused) {
   }
   std::string e = error_of([&] { parse_yaml(bomb, "bomb.yaml"); });
   EXPECT_NE(e.find("bomb.yaml:"), std::string::npos) << e;
-  EXPECT_NE(e.find("more than 1000000 values"), std::string::npos) << e;
+  EXPECT_NE(e.find("more than 200000 values"), std::string::npos) << e;
   // 300 nested lists.
   e = error_of([&] { parse_yaml("x: " + std::string(300, '[') + std::string(300, ']') + "\n", "deep.yaml"); });
   EXPECT_NE(e.find("deep.yaml:"), std::string::npos) << e;
@@ -147,6 +147,32 @@ TEST(ConfigLimits, AnAliasBombAndDeepNestingAreRefused) {
   std::string big = "v: [";
   for (int i = 0; i < 100000; ++i) big += (i ? ",1" : "1");
   EXPECT_EQ(parse_yaml(big + "]\n", "big.yaml").at("v").size(), 100000u);
+}
+
+TEST(ConfigLimits, AliasesCountAsTheirExpansionForValuesAndDepth) {
+  // n aliases of a one-element list: 6 + 2n values (keys included), from a few bytes per copy.
+  auto copies = [](int n) {
+    std::string text = "a: &a [1]\nb: [";
+    for (int i = 0; i < n; ++i) text += (i ? ",*a" : "*a");
+    return text + "]\n";
+  };
+  EXPECT_EQ(parse_yaml(copies(60000), "wide.yaml").at("b").size(), 60000u);  // 120,006 values
+  std::string e = error_of([&] { parse_yaml(copies(100000), "wide.yaml"); });  // 200,006 values
+  EXPECT_NE(e.find("wide.yaml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("more than 200000 values"), std::string::npos) << e;
+  // Two lists of 150 nested levels, one used inside the other: 301 levels deep once expanded.
+  const std::string deep = "a: &a " + std::string(150, '[') + std::string(150, ']') + "\nb: " + std::string(150, '[') +
+                           "*a" + std::string(150, ']') + "\n";
+  e = error_of([&] { parse_yaml(deep, "deep.yaml"); });
+  EXPECT_NE(e.find("deep.yaml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("deeper than 200 levels"), std::string::npos) << e;
+  // An alias inside the node it names would expand forever.
+  e = error_of([&] { parse_yaml("a: &a [1, *a]\n", "cycle.yaml"); });
+  EXPECT_EQ(e, "cycle.yaml:1:11: refused: alias '*a' is used inside the node it names (a cycle)");
+  // Override values go through the same limits.
+  ConfigNode root = parse_yaml("x: 1\n");
+  e = error_of([&] { apply_override(root, "x=" + std::string(300, '[') + std::string(300, ']')); });
+  EXPECT_NE(e.find("deeper than 200 levels"), std::string::npos) << e;
 }
 
 TEST(ConfigPath, ResolvesRelativeToTheDefiningFileThenSearchDirs) {

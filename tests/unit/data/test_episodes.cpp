@@ -39,7 +39,7 @@ template <typename T>
 void expect_same(const Array<T>& a, const Array<T>& b) {
   EXPECT_EQ(a.shape, b.shape);
   ASSERT_EQ(a.data.size(), b.data.size());
-  EXPECT_EQ(0, std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(T)));  // bit-exact
+  if (!a.data.empty()) EXPECT_EQ(0, std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(T)));  // bit-exact
 }
 
 void write_file(const std::string& path, const std::vector<Episode>& eps, const std::string& env = "unit-test") {
@@ -204,6 +204,40 @@ TEST_F(EpisodeFile, MissingDatasetAndAttributeNameTheHdf5Path) {
   expect_error([&] { r.read("demo_1"); }, {p, "/data/demo_1/obs/state", "missing dataset"});
   expect_error([&] { r.attrs("demo_0"); }, {p, "/data/demo_0", "missing attribute 'success'"});
   expect_error([&] { r.read("demo_7"); }, {p, "/data/demo_7", "no such demo"});
+}
+
+// Attributes with an array dataspace: the readers have room for one value, so H5Aread would
+// write past it (and leak the extra variable-length strings). Refused, naming the attribute (the
+// fuzz regression episode/attribute_array_*.hdf5).
+TEST_F(EpisodeFile, AttributeHoldingSeveralValuesIsRefused) {
+  std::mt19937 rng(7);
+  const std::string p = path("array_attr.hdf5");
+  write_file(p, {make_episode(2, rng, false)});
+  {
+    const hid_t f = H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t g = H5Gopen2(f, "/data/demo_0", H5P_DEFAULT);
+    ASSERT_GE(H5Adelete(g, "prompt"), 0);
+    ASSERT_GE(H5Adelete(g, "fps"), 0);
+    const hsize_t two = 2;
+    const hid_t space = H5Screate_simple(1, &two, nullptr);
+    const hid_t vstr = H5Tcopy(H5T_C_S1);
+    H5Tset_size(vstr, H5T_VARIABLE);
+    const char* prompts[2] = {"pick up the cup", "and the saucer"};
+    const hid_t a = H5Acreate2(g, "prompt", vstr, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, vstr, prompts);
+    H5Aclose(a);
+    const double rates[2] = {10, 20};
+    const hid_t b = H5Acreate2(g, "fps", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(b, H5T_NATIVE_DOUBLE, rates);
+    H5Aclose(b);
+    H5Tclose(vstr);
+    H5Sclose(space);
+    H5Gclose(g);
+    H5Fclose(f);
+  }
+  EpisodeReader r(p);
+  expect_error([&] { r.attrs("demo_0"); }, {p, "/data/demo_0", "attribute 'prompt' holds 2 values, expected one"});
 }
 
 // A file as h5py would write it from numpy: variable-length string attributes, success as numpy's

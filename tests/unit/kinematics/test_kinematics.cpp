@@ -505,4 +505,22 @@ TEST(kinematics_model, ParseErrors) {
   EXPECT_TRUE(contains(floating, "floating")) << floating;
 }
 
+// A link that is its own ancestor gets a parent from urdfdom, so it is no second root; the walk
+// from the root never reaches it. Refused, naming it (the fuzz regression joint_cycle_*.urdf).
+TEST(kinematics_model, JointCycleIsRefusedNamingTheLinks) {
+  const std::string self = error_text([] {
+    vtla::RobotModel::from_string(R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
+      <joint name="j0" type="fixed"><parent link="base"/><child link="a"/></joint>
+      <joint name="j1" type="fixed"><parent link="b"/><child link="b"/></joint></robot>)", "cycle.urdf");
+  });
+  EXPECT_TRUE(contains(self, "cycle.urdf") && contains(self, "link 'b' is not connected to the root link 'base'")) << self;
+  const std::string pair = error_text([] {
+    vtla::RobotModel::from_string(R"(<robot name="r"><link name="base"/><link name="a"/><link name="b"/><link name="c"/>
+      <joint name="j0" type="fixed"><parent link="base"/><child link="a"/></joint>
+      <joint name="j1" type="fixed"><parent link="b"/><child link="c"/></joint>
+      <joint name="j2" type="fixed"><parent link="c"/><child link="b"/></joint></robot>)");
+  });
+  EXPECT_TRUE(contains(pair, "unreachable links: b, c")) << pair;
+}
+
 }  // namespace

@@ -78,7 +78,11 @@ TEST(Policy, ActWithoutIkKeepsThePosesAndLeavesJointTargetsEmpty) {
     EXPECT_EQ(ik.arm_q.size(), 6) << h;  // the UR5's joint targets
     EXPECT_EQ(poses.arm_q.size(), 0) << h;
     EXPECT_FALSE(poses.ik_converged) << h;
-    EXPECT_TRUE(poses.tool_pose.isApprox(ik.tool_pose, 1e-15)) << h;
+    // The same decoded target; with IK, tool_pose is where arm_q puts the tool (the target when IK
+    // converged, FK(arm_q) when random weights asked for an unreachable pose).
+    EXPECT_TRUE(poses.tool_pose.isApprox(ik.target_pose, 1e-15)) << h;
+    EXPECT_TRUE(poses.target_pose.isApprox(ik.target_pose, 1e-15)) << h;
+    if (ik.ik_converged) EXPECT_TRUE(ik.tool_pose.isApprox(ik.target_pose, 1e-15)) << h;
     EXPECT_EQ(poses.gripper_width, ik.gripper_width) << h;
     EXPECT_EQ(poses.effector_q, ik.effector_q) << h;
   }

@@ -188,7 +188,7 @@ TEST_F(Hostile, MissingFileAndDirectory) {
 TEST_F(Hostile, HeaderLengthZeroTooLargeOrPastEnd) {
   expect_rejected(u64le(0) + "{}", {"header length is 0"});
   expect_rejected(st_bytes("{}", "", 1000), {"header length 1000 runs past the end of the file (10 bytes"});
-  expect_rejected(st_bytes("{}", "", 200'000'000), {"exceeds the 100000000-byte limit"});
+  expect_rejected(st_bytes("{}", "", 200'000'000), {"exceeds the 16777216-byte limit"});
   expect_rejected(u64le(0xfffffffffffffffeull) + "{}", {"exceeds"});
 }
 

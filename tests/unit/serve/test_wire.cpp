@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 
 #include <msgpack.hpp>
 
@@ -92,6 +93,24 @@ TEST(Wire, EncodesArraysWithBinKeysAsPythonsPackerDoes) {
   EXPECT_EQ(v.find("actions")->array.shape, (std::vector<int64_t>{1, 2}));
   EXPECT_EQ(v.find("actions")->array.data, a.data);
   EXPECT_EQ(v.find("n")->integer, -3);
+}
+
+// msgpack-cxx's pack_double turns integral doubles into integers; a float field (server_timing's
+// milliseconds, a metadata number) must stay a float64 whatever its value, as Python's packer
+// writes it (the fuzz regression wire/float_integral_value.msgpack).
+TEST(Wire, FloatsStayFloat64WhateverTheirValue) {
+  WireValue m = WireValue::new_map();
+  for (double d : {2.0, -163840.0, -0.0, 0.5, 1e300}) m.set(std::to_string(m.map.size()), WireValue::of(d));
+  const std::string bytes = encode_msgpack(m);
+  msgpack::object_handle oh = msgpack::unpack(bytes.data(), bytes.size());
+  const msgpack::object& o = oh.get();
+  ASSERT_EQ(o.type, msgpack::type::MAP);
+  ASSERT_EQ(o.via.map.size, 5u);
+  for (uint32_t i = 0; i < o.via.map.size; ++i) EXPECT_EQ(o.via.map.ptr[i].val.type, msgpack::type::FLOAT64) << i;
+  const WireValue v = decode(bytes);
+  EXPECT_EQ(v.find("1")->kind, WireValue::Kind::Float);
+  EXPECT_EQ(v.find("1")->real, -163840.0);
+  EXPECT_TRUE(std::signbit(v.find("2")->real));
 }
 
 TEST(Wire, MalformedMessagesAreRefusedWithAMessage) {

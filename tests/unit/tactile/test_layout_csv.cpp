@@ -96,6 +96,22 @@ TEST(TactileLayout, ErrorsNameFileAndLine) {
   expect_error([] { TactileLayout::load("/no/such/layout.yaml"); }, {"/no/such/layout.yaml"});
 }
 
+// What a layout may claim is bounded before it is allocated (tests/fuzz/regressions/layout/ holds
+// the files that once asked for 40 GB, took seconds or aborted on a length_error).
+TEST(TactileLayout, SizesAboveTheLimitsAreRefused) {
+  expect_error([] { layout_from_yaml("name: x\ncanvas: [100000, 100000]\npads:\n  - {name: a, grid: [1, 1], pitch_mm: 1, at: [0, 0]}\n", "c.yaml"); },
+               {"c.yaml:2", "canvas [100000, 100000]", "limit of 1048576 cells"});
+  expect_error([] { layout_from_yaml("name: x\ncanvas: [3000000000, 1]\npads:\n  - {name: a, grid: [1, 1], pitch_mm: 1, at: [0, 0]}\n", "i.yaml"); },
+               {"i.yaml:2", "limit of 1048576 cells"});
+  expect_error([] { layout_from_yaml("name: x\npads:\n  - {name: a, grid: [4096, 4096], pitch_mm: 1, at: [0, 0]}\n", "t.yaml"); },
+               {"t.yaml:3", "16777216 taxels", "limit of 65536"});
+  expect_error([] { layout_from_yaml("name: x\npads:\n  - {name: a, grid: [1, 1], pitch_mm: 1, at: [65536, 65536]}\n", "f.yaml"); },
+               {"f.yaml:3", "[65537, 65537]", "limit of 1048576 cells"});
+  std::string many = "name: x\npads:\n";
+  for (int i = 0; i < 257; ++i) many += "  - {name: p" + std::to_string(i) + ", grid: [1, 1], pitch_mm: 1, at: [0, " + std::to_string(i) + "]}\n";
+  expect_error([&] { layout_from_yaml(many, "n.yaml"); }, {"n.yaml:3", "257 pads", "limit of 256"});
+}
+
 TEST(TactileCsv, ReadsEveryTaxel) {
   TactileLayout L = layout_from_yaml(kTwoPads);
   TactileFrame f = parse_forces_csv(kGoodCsv, "f.csv", L);

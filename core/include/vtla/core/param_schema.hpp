@@ -50,4 +50,11 @@ using SchemaLookup = std::function<std::optional<ParamSchema>(const std::string&
 VTLA_CORE_API ConfigNode check_params(const ConfigNode& block, const ParamSchema& schema,
                                       const SchemaLookup& lookup = nullptr);
 
+// Checks the declarations themselves, as the plugin loader does when a library is loaded: every
+// parameter has a name (letters, digits, '_'; not the reserved 'type'), no name twice, a known
+// type, choices for a "choice", min <= max, and a default that parses as its type and is in range.
+// Errors name the plugin type, the parameter and the default ("component" defaults are checked
+// as maps with a 'type:' key; their nested schema is unknown until every library is loaded).
+VTLA_CORE_API void check_schema(const ParamSchema& schema);
+
 }  // namespace vtla

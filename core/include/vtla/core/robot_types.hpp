@@ -17,10 +17,19 @@ struct VTLA_CORE_API RobotState {
 
 // One decoded action step: where the tool should be and what the fingers should do, already
 // clamped to the URDF limits and the configured workspace.
+//
+// target_pose is what the action asked for (decoded, then clamped into the workspace). tool_pose is
+// where the command puts the tool: without IK the target itself; with IK (arm_q filled) the target
+// when IK converged (then FK(arm_q) is within the IK tolerances of it), otherwise FK(arm_q) exactly,
+// so tool_pose and arm_q never disagree. ik_position_error / ik_rotation_error say how far FK(arm_q)
+// is from target_pose.
 struct VTLA_CORE_API EffectorCommand {
-  Eigen::Isometry3d tool_pose = Eigen::Isometry3d::Identity();  // absolute, in the arm's root frame
+  Eigen::Isometry3d tool_pose = Eigen::Isometry3d::Identity();    // absolute, in the arm's root frame
+  Eigen::Isometry3d target_pose = Eigen::Isometry3d::Identity();  // the clamped pose the action asked for
   Eigen::VectorXd arm_q;        // joint targets from IK (empty when IK was not requested)
   bool ik_converged = false;    // meaningful only when arm_q is filled
+  double ik_position_error = 0.0;  // |FK(arm_q) - target_pose| [m], when arm_q is filled
+  double ik_rotation_error = 0.0;  // angle between FK(arm_q) and target_pose [rad], when arm_q is filled
   double gripper_width = 0.0;   // parallel gripper opening [m]; 0 for hands
   Eigen::VectorXd effector_q;   // finger joint targets, effector joint order
   bool clamped = false;         // true when any limit or workspace clamp changed the command

@@ -11,7 +11,8 @@ namespace vtla {
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 VTLA_CORE_API Vector6d rotation_to_6d(const Eigen::Matrix3d& R);
-// Throws vtla::Error when |a1| or the part of a2 orthogonal to a1 is below `eps`, or input is not finite.
+// Throws vtla::Error when |a1| is below `eps`, the part of a2 orthogonal to a1 is below
+// eps * max(1, |a2|), or the input is not finite. Columns of any finite size decode (no overflow).
 VTLA_CORE_API Eigen::Matrix3d rotation_from_6d(const Vector6d& v, double eps = 1e-6);
 
 }  // namespace vtla

@@ -54,7 +54,8 @@ struct VTLA_API ObjTacTrial {
 
 // Creates <root>/<objtac_slug(meta.name)>/meta.yaml and returns the object folder.
 VTLA_API std::string write_objtac_object(const std::string& root, const ObjectMeta& meta);
-// Writes <object_dir>/trial_<k>/ (each file atomically). Shapes and timestamps are validated first.
+// Writes <object_dir>/trial_<k>/ atomically as a whole (built in a temp folder beside it, then swapped
+// into place), over an existing trial too. Shapes and timestamps are validated first.
 VTLA_API void write_objtac_trial(const std::string& object_dir, int64_t k, const ObjTacTrial& trial);
 
 VTLA_API TactileStream read_objtac_tactile(const std::string& trial_dir);

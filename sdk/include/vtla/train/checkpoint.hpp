@@ -5,7 +5,8 @@
 // resuming needs: raw_weights.safetensors (the weights the optimiser updates), optimizer.pt
 // (LibTorch's archive of the optimiser state) and trainer_state.yaml (the step; batch order and
 // random draws are functions of the step and the seed). It is written into a temp directory
-// beside it and renamed into place, so a crash leaves either the whole checkpoint or none; `last`
+// beside it and renamed into place (exchanged with an existing folder of the same step), so a crash
+// leaves either the whole checkpoint or none; pruned folders are renamed away before removal; `last`
 // is a symlink to the newest, replaced atomically; only the newest `keep` are kept.
 #include <cstdint>
 #include <optional>
@@ -27,8 +28,9 @@ VTLA_API std::string write_checkpoint(const std::string& run_dir, int64_t step, 
 // may lag it by one after a kill), or nullopt when there is none.
 VTLA_API std::optional<std::string> latest_checkpoint(const std::string& run_dir);
 
-// Removes what killed writers left in RUN_DIR/checkpoints: `.tmp-<step>-<pid>` directories and
-// `.last-<pid>` links (the trainer calls it before its first step; one trainer owns a run).
+// Removes what killed writers left in RUN_DIR/checkpoints: `.tmp-<step>-<pid>` directories (also
+// Policy::save's `..tmp-...` inside them and folders pruned half-way) and `.last-<pid>` links (the
+// trainer calls it before its first step; one trainer owns a run).
 // Returns how many it removed.
 VTLA_API int remove_stale_temporaries(const std::string& run_dir);
 

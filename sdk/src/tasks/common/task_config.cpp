@@ -1,5 +1,6 @@
 // Task files (configs/tasks/*.yaml): parsing with file:line errors, path resolution beside the
 // file, and the task's end-effector plugin.
+#include <cmath>
 #include <filesystem>
 
 #include "vtla/tasks/task.hpp"
@@ -28,6 +29,29 @@ std::array<double, N> fixed(const ConfigNode& n, const std::string& what) {
     throw Error(n.loc().str(), what + " needs " + std::to_string(N) + " numbers, got " + std::to_string(v.size()));
   std::array<double, N> a{};
   for (size_t i = 0; i < N; ++i) a[i] = v[i];
+  return a;
+}
+
+// An integer key within [lo, hi], checked before it is narrowed to int (so 2^32 + 1 is refused,
+// not read as 1); `fallback` when absent.
+int int_in(const ConfigNode& map, const std::string& key, int fallback, int64_t lo, int64_t hi) {
+  const ConfigNode* n = map.find(key);
+  if (!n) return fallback;
+  const int64_t v = n->as_int();
+  if (v < lo || v > hi)
+    throw Error(n->loc().str(), key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                                    std::to_string(v));
+  return static_cast<int>(v);
+}
+
+// Table positions and distances [m]: finite and within 10 m of the robot base.
+constexpr double kMaxMetres = 10.0;
+template <size_t N>
+std::array<double, N> metres(const ConfigNode& n, const std::string& what) {
+  const std::array<double, N> a = fixed<N>(n, what);
+  for (size_t i = 0; i < N; ++i)
+    if (!(std::abs(a[i]) <= kMaxMetres))
+      throw Error(n[i].loc().str(), what + " must be finite and within 10 m, got " + n[i].as_string());
   return a;
 }
 
@@ -72,35 +96,34 @@ TaskConfig TaskConfig::load(const std::string& path) {
     t.effector.set("urdf", abs);
   }
   t.control_hz = root.get_float("control_hz", t.control_hz);
-  t.substeps = static_cast<int>(root.get_int("substeps", t.substeps));
-  t.max_steps = static_cast<int>(root.get_int("max_steps", t.max_steps));
-  if (!(t.control_hz > 0) || t.substeps < 1 || t.max_steps < 1)
-    throw Error(path, "control_hz, substeps and max_steps must be positive");
+  if (!(t.control_hz > 0 && t.control_hz <= 10000))
+    throw Error(path, "control_hz must be in (0, 10000], got " + std::to_string(t.control_hz));
+  t.substeps = int_in(root, "substeps", t.substeps, 1, 10000);
+  t.max_steps = int_in(root, "max_steps", t.max_steps, 1, 10000000);
   if (const ConfigNode* im = root.find("image")) {
-    t.image_width = static_cast<int>(im->get_int("width", t.image_width));
-    t.image_height = static_cast<int>(im->get_int("height", t.image_height));
+    t.image_width = int_in(*im, "width", t.image_width, 1, 4096);
+    t.image_height = int_in(*im, "height", t.image_height, 1, 4096);
   }
   if (const ConfigNode* g = root.find("grid")) {
-    if (const ConfigNode* x = g->find("x")) t.grid_x = fixed<2>(*x, "grid.x");
-    if (const ConfigNode* y = g->find("y")) t.grid_y = fixed<2>(*y, "grid.y");
-    t.grid_nx = static_cast<int>(g->get_int("nx", t.grid_nx));
-    t.grid_ny = static_cast<int>(g->get_int("ny", t.grid_ny));
+    if (const ConfigNode* x = g->find("x")) t.grid_x = metres<2>(*x, "grid.x");
+    if (const ConfigNode* y = g->find("y")) t.grid_y = metres<2>(*y, "grid.y");
+    t.grid_nx = int_in(*g, "nx", t.grid_nx, 1, 1000);  // at most 10^6 cells: grid_cells() fits an int
+    t.grid_ny = int_in(*g, "ny", t.grid_ny, 1, 1000);
     t.yaw_jitter = g->get_float("yaw_jitter", t.yaw_jitter);
-    if (t.grid_nx < 1 || t.grid_ny < 1) throw Error(g->loc().str(), "grid nx and ny must be >= 1");
+    if (!std::isfinite(t.yaw_jitter)) throw Error(g->at("yaw_jitter").loc().str(), "grid.yaw_jitter must be finite");
   }
   if (const ConfigNode* p = root.find("plate")) {
-    if (const ConfigNode* xy = p->find("xy")) t.plate_xy = fixed<2>(*xy, "plate.xy");
+    if (const ConfigNode* xy = p->find("xy")) t.plate_xy = metres<2>(*xy, "plate.xy");
     t.plate_radius = p->get_float("radius", t.plate_radius);
+    if (!(t.plate_radius > 0 && t.plate_radius <= kMaxMetres))
+      throw Error(p->loc().str(), "plate.radius must be in (0, 10] m, got " + std::to_string(t.plate_radius));
   }
   if (const ConfigNode* g = root.find("gains")) {
     t.arm_kp = g->get_float("arm_kp", t.arm_kp);
     t.wrist_kp = g->get_float("wrist_kp", t.wrist_kp);
     t.finger_kp = g->get_float("finger_kp", t.finger_kp);
   }
-  if (const ConfigNode* d = root.find("demos_per_object")) {
-    t.demos_per_object = static_cast<int>(d->as_int());
-    if (t.demos_per_object < 1) throw Error(d->loc().str(), "demos_per_object must be >= 1, got " + d->as_string());
-  }
+  t.demos_per_object = int_in(root, "demos_per_object", t.demos_per_object, 1, 1000000);
   for (const ConfigNode& o : root.at("objects").elements()) t.objects.push_back(parse_object(o));
   if (t.objects.empty()) throw Error(path, "objects: the task needs at least one object");
   return t;

@@ -62,6 +62,40 @@ TEST(TaskFramework, UnknownKindNamesTheFileAndEveryKind) {
   fs::remove_all(dir);
 }
 
+// Numbers a task file gives are range-checked before use: an int past 2^31 is not narrowed into
+// range (nx: 4294967297 once read as 1), the grid cannot overflow grid_cells(), and positions are
+// finite (tests/fuzz/regressions/task/ holds the files).
+TEST(TaskFramework, NumbersOutOfRangeAreRefusedNamingTheKey) {
+  const fs::path dir = fs::temp_directory_path() / ("vtla_task_ranges_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ifstream in(kTasks + "/pick_place_gripper.yaml");
+  const std::string shipped((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto load_with = [&](const std::string& from, const std::string& to) {
+    std::string text = shipped;
+    EXPECT_NE(text.find(from), std::string::npos) << from;
+    if (text.find(from) != std::string::npos) text.replace(text.find(from), from.size(), to);
+    for (const std::string key : {"robot: ", "tactile_layout: ", "urdf: "})
+      for (size_t at = 0; (at = text.find(key, at)) != std::string::npos;) text.insert(at += key.size(), kTasks + "/");
+    const std::string path = (dir / "ranges.yaml").string();
+    std::ofstream(path) << text;
+    return test::error_of([&] { TaskConfig::load(path); });
+  };
+  struct Case { const char* from; const char* to; const char* expect; };
+  for (const Case& c : std::initializer_list<Case>{
+           {"nx: 3, ny: 3", "nx: 4294967297, ny: 3", "nx must be in [1, 1000], got 4294967297"},
+           {"nx: 3, ny: 3", "nx: 100000, ny: 100000", "nx must be in [1, 1000]"},
+           {"x: [0.40, 0.50]", "x: [-1.0e308, 1.0e308]", "grid.x must be finite and within 10 m"},
+           {"xy: [0.45, 0.20]", "xy: [.nan, 0.2]", "plate.xy must be finite"},
+           {"{width: 64, height: 64}", "{width: -64, height: 64}", "width must be in [1, 4096], got -64"},
+           {"max_steps: 1500", "max_steps: 2147483648", "max_steps must be in [1, 10000000]"},
+           {"control_hz: 30", "control_hz: .inf", "control_hz must be in (0, 10000]"}}) {
+    const std::string e = load_with(c.from, c.to);
+    EXPECT_NE(e.find("ranges.yaml"), std::string::npos) << e;
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.to << ": " << e;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(TaskFramework, ExpertOfAnotherKindIsAnError) {
   const TaskConfig t = TaskConfig::load(kTasks + "/pick_place_gripper.yaml");
   PickPlaceEnv env(t, make_effector(t, registry()), false);

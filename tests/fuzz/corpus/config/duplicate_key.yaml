@@ -1,0 +1,4 @@
+policy:
+  chunk: 16
+  width: 64
+  chunk: 8

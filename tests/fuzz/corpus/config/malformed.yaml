@@ -1,0 +1,4 @@
+policy:
+  chunk: 16
+  cameras: [front, wrist
+  width: 64

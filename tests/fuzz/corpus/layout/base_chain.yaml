@@ -1,0 +1,2 @@
+base: paxini_gripper.yaml
+name: derived

@@ -1,0 +1,5 @@
+name: ceramic mug
+material: ceramic
+roughness: smooth
+hardness: rigid
+description: a white ceramic mug with a handle

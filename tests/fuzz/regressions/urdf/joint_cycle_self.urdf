@@ -1,0 +1,5 @@
+<robot name="self_parent">
+  <link name="base"/><link name="a"/><link name="b"/>
+  <joint name="j0" type="fixed"><parent link="base"/><child link="a"/></joint>
+  <joint name="j1" type="fixed"><parent link="b"/><child link="b"/></joint>
+</robot>
