@@ -27,6 +27,7 @@
 #include <gtest/gtest.h>
 
 #include "command_limits.hpp"
+#include "effector_registry.hpp"
 #include "vtla/core/config.hpp"
 #include "vtla/core/end_effector.hpp"
 #include "vtla/core/error.hpp"
@@ -48,15 +49,7 @@ constexpr double kDenorm = std::numeric_limits<double>::denorm_min();
 constexpr double kTiny = std::numeric_limits<double>::min();
 constexpr double kSixDEps = 1e-6;  // rotation_from_6d's default eps, the threshold the oracle mirrors
 
-vtla::PluginRegistry& registry() {
-  static vtla::PluginRegistry* reg = [] {
-    auto* r = new vtla::PluginRegistry();
-    r->load_library(std::string(VTLA_PLUGIN_DIR) + "/libvtla_parallel_gripper.so");
-    r->load_library(std::string(VTLA_PLUGIN_DIR) + "/libvtla_dexterous_hand.so");
-    return r;
-  }();
-  return *reg;
-}
+vtla::PluginRegistry& registry() { return effector_registry(); }
 
 std::shared_ptr<EndEffector> make(const std::string& yaml) {
   return registry().create_end_effector(vtla::parse_yaml(yaml, "limits_test.yaml"), {});

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "error_of.hpp"
+#include "effector_registry.hpp"
 
 #include "vtla/core/config.hpp"
 #include "vtla/core/end_effector.hpp"
@@ -31,15 +32,7 @@ using vtla::test::error_of;
     EXPECT_NE(h_.find(needle), std::string::npos) << "missing '" << (needle) << "' in: " << h_; \
   } while (0)
 
-vtla::PluginRegistry& registry() {
-  static vtla::PluginRegistry* reg = [] {
-    auto* r = new vtla::PluginRegistry();
-    r->load_library(std::string(VTLA_PLUGIN_DIR) + "/libvtla_parallel_gripper.so");
-    r->load_library(std::string(VTLA_PLUGIN_DIR) + "/libvtla_dexterous_hand.so");
-    return r;
-  }();
-  return *reg;
-}
+vtla::PluginRegistry& registry() { return effector_registry(); }
 
 // Config blocks are parsed under this name, so errors can be checked for file:line.
 std::shared_ptr<vtla::EndEffector> make(const std::string& yaml) {
