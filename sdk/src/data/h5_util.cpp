@@ -143,6 +143,8 @@ bool has_attr(hid_t obj, const char* name) {
   return r > 0;
 }
 
+constexpr size_t kMaxStringAttrBytes = 1u << 20;
+
 std::string read_attr_string(hid_t obj, const char* name, const std::string& file, const std::string& where) {
   Hid attr = open_attr(obj, name, file, where);
   Hid ftype(H5Aget_type(attr.get()));
@@ -159,7 +161,12 @@ std::string read_attr_string(hid_t obj, const char* name, const std::string& fil
     H5Dvlen_reclaim(mtype.get(), space.get(), H5P_DEFAULT, &s);
     return out;
   }
+  // The type's size is a 4-byte field a hostile file sets freely; the format's strings are names
+  // and short metadata.
   const size_t n = H5Tget_size(ftype.get());
+  if (n > kMaxStringAttrBytes)
+    throw Error(file + ":" + where, what + " is a " + std::to_string(n) + "-byte string, over the " +
+                                        std::to_string(kMaxStringAttrBytes) + "-byte limit");
   std::string buf(n, '\0');
   if (H5Aread(attr.get(), ftype.get(), buf.data()) < 0) fail(file, where, "cannot read " + what);
   const size_t nul = buf.find('\0');
@@ -273,6 +280,30 @@ uint64_t checked_elements(const std::vector<int64_t>& shape, size_t elem_size, c
   return n;
 }
 
+// Deflate, the strongest filter h5py offers, expands at most ~1032:1; a filtered dataset that
+// claims more than this per stored byte is refused rather than allocated.
+constexpr uint64_t kMaxFilterExpansion = 1100;
+
+// A dataset's shape is a header field: memory is allocated from it only when the file stores the
+// bytes that fill it. Without this a few-KB file claims a 4 GiB array of fill values (a chunked
+// dataset never written, a contiguous one with no address) and the reader allocates it.
+void check_stored_bytes(hid_t ds, uint64_t n, size_t file_elem_size, const std::string& file,
+                        const std::string& path) {
+  if (n == 0) return;
+  uint64_t bytes = 0;
+  if (__builtin_mul_overflow(n, static_cast<uint64_t>(file_elem_size), &bytes))
+    throw Error(file + ":" + path, "refused: the dataset's shape and type need over 2^64 bytes");
+  Hid dcpl(H5Dget_create_plist(ds));
+  const bool filtered = dcpl.valid() && H5Pget_nfilters(dcpl.get()) > 0;
+  const uint64_t storage = H5Dget_storage_size(ds);
+  uint64_t covered = 0;
+  if (__builtin_mul_overflow(storage, filtered ? kMaxFilterExpansion : 1, &covered)) covered = UINT64_MAX;
+  if (covered < bytes)
+    throw Error(file + ":" + path, "refused: the dataset stores " + std::to_string(storage) + " bytes" +
+                                       (filtered ? " (filtered)" : "") + ", its shape and type need " +
+                                       std::to_string(bytes) + " (never written, partly written or corrupt)");
+}
+
 // libhdf5 trusts a contiguous dataset's address and reads through bad pointers when the data it
 // names lies past the end of the file (a truncated or hand-edited file): check the extent first.
 void check_contiguous_extent(hid_t ds, uint64_t n, size_t file_elem_size, const std::string& file,
@@ -280,7 +311,7 @@ void check_contiguous_extent(hid_t ds, uint64_t n, size_t file_elem_size, const 
   Hid dcpl(H5Dget_create_plist(ds));
   if (!dcpl.valid() || H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS) return;
   const haddr_t offset = H5Dget_offset(ds);
-  if (offset == HADDR_UNDEF) return;  // never written: reads as the fill value
+  if (offset == HADDR_UNDEF) return;  // no storage: check_stored_bytes has refused a non-empty one
   uint64_t bytes = 0, end = 0;
   const bool too_big = __builtin_mul_overflow(n, static_cast<uint64_t>(file_elem_size), &bytes);
   // The layout message records the storage size separately from the shape; libhdf5 sizes its
@@ -309,6 +340,7 @@ std::vector<int64_t> read_impl(hid_t parent, const std::string& name, std::vecto
     throw Error(file + ":" + path, allow_float ? "expected a numeric dataset" : "expected an integer (uint8) dataset");
   std::vector<int64_t> shape = shape_of(ds.get());
   const uint64_t n = checked_elements(shape, sizeof(T), file, path);
+  check_stored_bytes(ds.get(), n, H5Tget_size(ftype.get()), file, path);
   check_contiguous_extent(ds.get(), n, H5Tget_size(ftype.get()), file, path);
   out.resize(static_cast<size_t>(n));
   if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)

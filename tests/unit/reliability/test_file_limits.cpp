@@ -60,10 +60,10 @@ TEST(FileLimits, AForcesCsvOfAHundredMillionRowsIsRefused) {
                  [&] { tactile::read_forces_csv(blank, layout); });
 }
 
-// An episode file whose demo_0/actions claims [2^37, 8] float32 (2^40 elements, 4 TiB), chunked
-// and never written: the file is a few KB.
-std::string claiming_episode() {
-  const std::string path = path_of("claims.h5");
+// An episode file whose demo_0/actions claims [rows, 8] float32, chunked and never written: the
+// file is a few KB whatever it claims.
+std::string claiming_episode(const std::string& name, hsize_t rows) {
+  const std::string path = path_of(name);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   const hid_t data = H5Gcreate2(f, "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -80,7 +80,7 @@ std::string claiming_episode() {
   attr(data, "total", H5T_NATIVE_INT64, &one);
   attr(demo, "success", H5T_NATIVE_INT64, &success);
   attr(demo, "fps", H5T_NATIVE_DOUBLE, &fps);
-  const hsize_t dims[2] = {1ull << 37, 8}, chunk[2] = {1024, 8};
+  const hsize_t dims[2] = {rows, 8}, chunk[2] = {1024, 8};
   const hid_t space = H5Screate_simple(2, dims, nullptr);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 2, chunk);
@@ -96,11 +96,20 @@ std::string claiming_episode() {
 }
 
 TEST(FileLimits, AnHdf5DatasetClaiming2To40ElementsIsRefusedBeforeAllocating) {
-  const std::string path = claiming_episode();
+  const std::string path = claiming_episode("claims.h5", 1ull << 37);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   EXPECT_LT(static_cast<long>(in.tellg()), 64 * 1024) << "the claim must cost the file nothing";
   expect_refused({"HDF5 episode claiming 2^40 float32 elements (file of a few KB)", "4 GiB per array read whole",
                   {"claims.h5:/data/demo_0/actions", "1099511627776 elements", "over the 4294967296-byte limit"}},
+                 [&] { EpisodeReader(path).read("demo_0", false); });
+}
+
+TEST(FileLimits, AnHdf5DatasetUnderTheArrayLimitIsRefusedWhenTheFileDoesNotStoreIt) {
+  // [2^25, 8] float32 is 1 GiB, under the 4 GiB limit: the reader allocates only what the file
+  // stores (here nothing; a libFuzzer input found the allocation).
+  const std::string path = claiming_episode("claims_1gib.h5", 1ull << 25);
+  expect_refused({"HDF5 episode claiming 1 GiB it does not store (file of a few KB)", "stored bytes cover the shape",
+                  {"claims_1gib.h5:/data/demo_0/actions", "stores 0 bytes", "need 1073741824"}},
                  [&] { EpisodeReader(path).read("demo_0", false); });
 }
 
