@@ -49,6 +49,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)
 # vtla serve: Boost.Beast/Asio (headers only) for HTTP/WebSocket, msgpack-cxx for the wire format.
 find_package(Boost 1.74 REQUIRED)
 find_package(msgpack CONFIG REQUIRED)

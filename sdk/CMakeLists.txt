@@ -22,7 +22,7 @@ target_compile_definitions(vtla PRIVATE VTLA_SDK_BUILDING)
 # Internal headers are included by their path below src/ ("tasks/common/arm_rig.hpp").
 target_include_directories(vtla PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OpenCV_INCLUDE_DIRS} ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(vtla PUBLIC vtla::core
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${HDF5_C_LIBRARIES} ${CMAKE_DL_LIBS}
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${HDF5_C_LIBRARIES} ZLIB::ZLIB ${CMAKE_DL_LIBS}
           Boost::headers msgpackc-cxx Threads::Threads)
 if(VTLA_WITH_SIM)
   target_link_libraries(vtla PRIVATE mujoco::mujoco OpenGL::EGL assimp::assimp)

@@ -29,6 +29,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)
 find_package(msgpack CONFIG REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 # c10/core/TensorOptions.h (build_options.hpp) and torch/version.h (version.hpp) are header-only
@@ -42,7 +43,7 @@ set(VTLA_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined -
 file(GLOB VTLA_FUZZ_CORE_SOURCES CONFIGURE_DEPENDS ${VTLA_ROOT}/core/src/*.cpp)
 list(FILTER VTLA_FUZZ_CORE_SOURCES EXCLUDE REGEX "/(interfaces|module|registry|tensor_io|types|weight_map|weight_map_yaml)\\.cpp$")
 set(VTLA_FUZZ_SDK_SOURCES
-  data/arrays.cpp data/atomic_dir.cpp data/atomic_file.cpp data/episode_reader.cpp data/episode_validate.cpp data/h5_util.cpp
+  data/arrays.cpp data/atomic_dir.cpp data/atomic_file.cpp data/episode_reader.cpp data/episode_validate.cpp data/h5_chunk_check.cpp data/h5_util.cpp
   data/episode_writer.cpp
   objtac/dataset.cpp objtac/io.cpp objtac/meta.cpp objtac/sync.cpp
   policy/presets.cpp
@@ -63,7 +64,7 @@ target_compile_options(vtla_fuzz_parsers PRIVATE ${VTLA_SANITIZE} -fsanitize=fuz
 # --gc-sections does not drop: that one check is off in that one file.
 set_source_files_properties(${VTLA_ROOT}/sdk/src/tasks/common/task_config.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 target_link_libraries(vtla_fuzz_parsers PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json urdfdom::urdfdom_model
-  ${HDF5_C_LIBRARIES} msgpackc-cxx ${OpenCV_LIBS})
+  ${HDF5_C_LIBRARIES} ZLIB::ZLIB msgpackc-cxx ${OpenCV_LIBS})
 
 # One executable per target (fuzz_<name>.cpp defines LLVMFuzzerTestOneInput).
 set(VTLA_FUZZ_TARGETS safetensors config urdf layout forces_csv episode objtac task wire)

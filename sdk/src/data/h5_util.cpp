@@ -1,5 +1,7 @@
 #include "data/h5_util.hpp"
 
+#include "data/h5_chunk_check.hpp"
+
 #include <cstring>
 #include <mutex>
 
@@ -338,10 +340,19 @@ std::vector<int64_t> read_impl(hid_t parent, const std::string& name, std::vecto
   const H5T_class_t cls = H5Tget_class(ftype.get());
   if (cls != H5T_INTEGER && !(allow_float && cls == H5T_FLOAT))
     throw Error(file + ":" + path, allow_float ? "expected a numeric dataset" : "expected an integer (uint8) dataset");
+  // The sizes the format and h5py write; a type's size is a header field a file sets freely.
+  const size_t elem_size = H5Tget_size(ftype.get());
+  const bool standard = cls == H5T_FLOAT ? (elem_size == 4 || elem_size == 8)
+                                         : (elem_size == 1 || elem_size == 2 || elem_size == 4 || elem_size == 8);
+  if (!standard)
+    throw Error(file + ":" + path, "refused: a " + std::to_string(elem_size) + "-byte " +
+                                       (cls == H5T_FLOAT ? "float" : "integer") + " element type (expected " +
+                                       (cls == H5T_FLOAT ? "4 or 8" : "1, 2, 4 or 8") + " bytes)");
   std::vector<int64_t> shape = shape_of(ds.get());
   const uint64_t n = checked_elements(shape, sizeof(T), file, path);
-  check_stored_bytes(ds.get(), n, H5Tget_size(ftype.get()), file, path);
-  check_contiguous_extent(ds.get(), n, H5Tget_size(ftype.get()), file, path);
+  check_stored_bytes(ds.get(), n, elem_size, file, path);
+  check_contiguous_extent(ds.get(), n, elem_size, file, path);
+  check_chunks(ds.get(), n, elem_size, file, path);
   out.resize(static_cast<size_t>(n));
   if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail(file, path, "cannot read dataset");

@@ -6,7 +6,7 @@
 # figures as a Markdown table.
 vtla_add_test(test_reliability
   SOURCES hostile_case.cpp test_yaml_limits.cpp test_file_limits.cpp test_plugin_limits.cpp
-  LINK vtla::vtla ${HDF5_C_LIBRARIES})
+  LINK vtla::vtla ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_include_directories(test_reliability PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(test_reliability PRIVATE VTLA_CLI="$<TARGET_FILE:vtla_cli>"
   VTLA_TEST_BROKEN_DIR="${CMAKE_BINARY_DIR}/tests/plugins/broken")

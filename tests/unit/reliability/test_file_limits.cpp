@@ -3,6 +3,7 @@
 // safetensors header of 100 MB. The large files are sparse or a few MB, never GBs on disk.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <zlib.h>
 
 #include <unistd.h>
 
@@ -110,6 +111,72 @@ TEST(FileLimits, AnHdf5DatasetUnderTheArrayLimitIsRefusedWhenTheFileDoesNotStore
   const std::string path = claiming_episode("claims_1gib.h5", 1ull << 25);
   expect_refused({"HDF5 episode claiming 1 GiB it does not store (file of a few KB)", "stored bytes cover the shape",
                   {"claims_1gib.h5:/data/demo_0/actions", "stores 0 bytes", "need 1073741824"}},
+                 [&] { EpisodeReader(path).read("demo_0", false); });
+}
+
+// A two-step episode written gzip-chunked (one time step per chunk: demo_0/actions is [2, 10]
+// float32 in two 40-byte chunks), then opened for writing so a test can replace its chunks.
+hid_t gzip_episode_for_editing(const std::string& path) {
+  Episode ep;
+  for (auto* a : {&ep.state, &ep.actions}) a->shape = {2, a == &ep.state ? 7 : 10};
+  ep.state.data.assign(14, 0.5f);
+  ep.actions.data.assign(20, 0.25f);
+  ep.attrs.fps = 10;
+  EpisodeWriter w(path, {"unit-test", 4});
+  w.append(ep);
+  w.finish();
+  EXPECT_EQ(EpisodeReader(path).read("demo_0", false).actions.data, ep.actions.data) << "the unedited file reads";
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  return H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+}
+
+std::string deflated(size_t bytes) {
+  std::vector<uint8_t> plain(bytes, 7);
+  uLongf size = compressBound(bytes);
+  std::string out(size, '\0');
+  EXPECT_EQ(compress(reinterpret_cast<Bytef*>(out.data()), &size, plain.data(), bytes), Z_OK);
+  out.resize(size);
+  return out;
+}
+
+TEST(FileLimits, AnHdf5ChunkThatInflatesShortIsRefusedBeforeLibhdf5ReadsPastIt) {
+  // libhdf5 1.10 copies a whole chunk out of whatever deflate returned; a libFuzzer input made it
+  // read 2560 bytes from a 46-byte buffer. Here chunk 0 inflates to 12 of its 40 bytes.
+  const std::string path = path_of("short_chunk.hdf5");
+  const hid_t f = gzip_episode_for_editing(path);
+  ASSERT_GE(f, 0);
+  const hid_t ds = H5Dopen2(f, "data/demo_0/actions", H5P_DEFAULT);
+  const std::string chunk = deflated(12);
+  const hsize_t origin[2] = {0, 0};
+  EXPECT_GE(H5Dwrite_chunk(ds, H5P_DEFAULT, 0, origin, chunk.size(), chunk.data()), 0);
+  H5Dclose(ds);
+  EXPECT_GE(H5Fclose(f), 0);
+  expect_refused({"HDF5 chunk inflating to 12 of its 40 bytes", "each chunk unfilters to its size",
+                  {"short_chunk.hdf5:/data/demo_0/actions", "chunk 0 of 2 holds 12 bytes unfiltered", "needs 40"}},
+                 [&] { EpisodeReader(path).read("demo_0", false); });
+}
+
+TEST(FileLimits, AnHdf5DatasetWithUnwrittenChunksIsRefused) {
+  // The same actions recreated with only their first chunk stored: the rest would read as fill.
+  const std::string path = path_of("partial_chunks.hdf5");
+  const hid_t f = gzip_episode_for_editing(path);
+  ASSERT_GE(f, 0);
+  const hid_t demo = H5Gopen2(f, "data/demo_0", H5P_DEFAULT);
+  EXPECT_GE(H5Ldelete(demo, "actions", H5P_DEFAULT), 0);
+  const hsize_t dims[2] = {2, 10}, chunk_dims[2] = {1, 10}, origin[2] = {0, 0};
+  const hid_t space = H5Screate_simple(2, dims, nullptr), dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, 2, chunk_dims);
+  H5Pset_deflate(dcpl, 4);
+  const hid_t ds = H5Dcreate2(demo, "actions", H5T_IEEE_F32LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  const std::string chunk = deflated(40);
+  EXPECT_GE(H5Dwrite_chunk(ds, H5P_DEFAULT, 0, origin, chunk.size(), chunk.data()), 0);
+  H5Dclose(ds);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+  H5Gclose(demo);
+  EXPECT_GE(H5Fclose(f), 0);
+  expect_refused({"HDF5 dataset with 1 of its 2 chunks stored", "every chunk stored",
+                  {"partial_chunks.hdf5:/data/demo_0/actions", "1 of its 2 chunks are stored"}},
                  [&] { EpisodeReader(path).read("demo_0", false); });
 }
 
