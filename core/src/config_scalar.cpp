@@ -7,6 +7,7 @@
 #include <string>
 
 #include "config_detail.hpp"
+#include "utf8.hpp"
 
 namespace vtla::detail {
 namespace {
@@ -108,8 +109,17 @@ bool may_read_as_non_string(std::string_view text) {
   return first < text.size() && is_digit(text[first]);  // 0x1F, 1_000, 1:30, 2024-01-01, 1.2.3 ...
 }
 
+// Code points YAML reads as line breaks or strips (NEL U+0085 and the other C1 controls, LS
+// U+2028, PS U+2029, the byte order mark U+FEFF): a plain scalar holding one does not read back.
+bool yaml_special(int32_t cp) { return (cp >= 0x80 && cp <= 0x9f) || cp == 0x2028 || cp == 0x2029 || cp == 0xfeff; }
+
 bool plain_safe(std::string_view s) {
   if (s.empty() || s.front() == ' ' || s.back() == ' ' || s.back() == ':') return false;
+  for (size_t i = 0; i < s.size();) {
+    const CodePoint cp = decode_utf8(s, i);
+    if (cp.value < 0 || yaml_special(cp.value)) return false;
+    i += cp.length;
+  }
   for (char c : s) {
     const auto u = static_cast<unsigned char>(c);
     if (u < 0x20 || u == 0x7f) return false;
@@ -123,7 +133,18 @@ bool plain_safe(std::string_view s) {
 
 std::string double_quoted(std::string_view text) {
   std::string out = "\"";
-  for (char c : text) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      const CodePoint cp = decode_utf8(text, i);
+      if (cp.value >= 0 && yaml_special(cp.value)) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, cp.value <= 0xff ? "\\x%02x" : "\\u%04x", static_cast<unsigned>(cp.value));
+        out += buf;
+        i += cp.length - 1;
+        continue;
+      }
+    }
     switch (c) {
       case '"': out += "\\\""; break;
       case '\\': out += "\\\\"; break;

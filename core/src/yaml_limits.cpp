@@ -4,6 +4,10 @@
 // a few hundred bytes, without building a tree.
 #include "yaml_limits.hpp"
 
+#include <cstdio>
+
+#include "utf8.hpp"
+
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/mark.h>
 #include <yaml-cpp/parser.h>
@@ -126,9 +130,33 @@ class LimitCounter : public YAML::EventHandler {
   uint64_t total_ = 0;
 };
 
+// yaml-cpp reads UTF-16 and UTF-32 when the text starts with their byte order mark (or a NUL
+// pattern); everything else is UTF-8 and must be valid, or to_yaml could not print it back.
+bool declares_utf16_or_32(const std::string& text) {
+  const auto b = [&](size_t i) { return i < text.size() ? static_cast<unsigned char>(text[i]) : 0x100u; };
+  return (b(0) == 0xfe && b(1) == 0xff) || (b(0) == 0xff && b(1) == 0xfe) || b(0) == 0 || (text.size() > 1 && b(1) == 0);
+}
+
+void check_utf8(const std::string& text) {
+  if (declares_utf16_or_32(text)) return;
+  const size_t bad = first_invalid_utf8(text);
+  if (bad == std::string::npos) return;
+  YamlLimitExceeded e;
+  e.line = 0;
+  size_t line_start = 0;
+  for (size_t i = 0; i < bad; ++i)
+    if (text[i] == '\n') ++e.line, line_start = i + 1;
+  e.column = static_cast<int>(bad - line_start);
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(text[bad])));
+  e.what = std::string("refused: byte ") + hex + " is not valid UTF-8 (YAML text is Unicode)";
+  throw e;
+}
+
 }  // namespace
 
 void check_yaml_limits(const std::string& text) {
+  check_utf8(text);
   std::istringstream in(text);
   YAML::Parser parser(in);
   LimitCounter counter;

@@ -23,8 +23,9 @@ struct YamlLimitExceeded {
 };
 
 // Throws YamlLimitExceeded when `text` (its first document, as YAML::Load reads it) expands to
-// more than kMaxYamlValues values, nests deeper than kMaxYamlDepth, or holds an alias to a node
-// that contains it; YAML::Exception when it is malformed.
+// more than kMaxYamlValues values, nests deeper than kMaxYamlDepth, holds an alias to a node
+// that contains it, or (not being UTF-16/32) is not valid UTF-8; YAML::Exception when it is
+// malformed.
 void check_yaml_limits(const std::string& text);
 
 }  // namespace vtla::detail

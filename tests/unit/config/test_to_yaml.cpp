@@ -86,5 +86,30 @@ TEST(ConfigToYaml, ScalarsAndEmptyRoots) {
   EXPECT_EQ(to_yaml(ConfigNode::scalar("a: b")), "\"a: b\"\n");
 }
 
+TEST(ConfigToYaml, CodePointsYamlTreatsSpeciallyAreEscaped) {
+  // NEL (U+0085) and LS (U+2028) read as line breaks and a leading BOM (U+FEFF) is stripped: as
+  // plain scalars none would read back, so they are printed escaped in double quotes.
+  for (const std::string text : {"a\xc2\x85" "b", "x\xe2\x80\xa8y", "\xef\xbb\xbfz", "caf\xc3\xa9"}) {
+    ConfigNode root = ConfigNode::map();
+    root.set("k", ConfigNode::scalar(text));
+    const std::string printed = to_yaml(root);
+    EXPECT_EQ(parse_yaml(printed).at("k").as_string(), text) << printed;
+  }
+  EXPECT_EQ(to_yaml(ConfigNode::scalar("a\xc2\x85" "b")), "\"a\\x85b\"\n");
+  EXPECT_EQ(to_yaml(ConfigNode::scalar("caf\xc3\xa9")), "caf\xc3\xa9\n");  // other Unicode stays plain
+}
+
+TEST(ConfigToYaml, TextThatIsNotUtf8IsRefusedWithItsPosition) {
+  // A fuzzed config: a tag of invalid bytes, printed back by to_yaml as the bytes FE FF, which a
+  // reader takes for a UTF-16 byte order mark. YAML text is Unicode: such a file is refused.
+  try {
+    parse_yaml("a: 1\nb: !\xfe\xff\xff\xffy -rynf\n", "bad.yaml");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:2:5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("byte 0xfe is not valid UTF-8"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace vtla
