@@ -23,6 +23,7 @@ struct StabilityArgs {
 
 void stability(const StabilityArgs& a) {
   const tactile::TactileLayout layout = tactile::TactileLayout::load(a.layout);
+  EpisodeReader::verify_in_child(a.file);  // a file that crashes libhdf5 is refused, not fatal
   EpisodeReader reader(a.file);
   std::vector<std::string> demos = reader.demos();
   if (!a.demo.empty()) {

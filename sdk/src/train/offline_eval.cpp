@@ -97,6 +97,7 @@ OfflineEvalResult evaluate_offline(Policy& policy, const OfflineEvalOptions& o,
     dopt.n_obs_steps = policy.history();
     dopt.horizon = H;
     dopt.effector = effector;
+    EpisodeReader::verify_in_child(path);  // a file that crashes libhdf5 is refused, not fatal
     std::vector<std::string> demos = EpisodeReader(path).demos();
     if (demos.empty()) throw Error(path, "holds no demonstrations");
     if (o.max_demos > 0 && static_cast<int64_t>(demos.size()) > o.max_demos) demos.resize(static_cast<size_t>(o.max_demos));

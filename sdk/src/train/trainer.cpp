@@ -163,6 +163,7 @@ TrainResult train(const TrainOptions& o, PluginRegistry& registry, const std::fu
   std::vector<size_t> offsets, val_offsets;
   size_t n_train = 0, n_val = 0;
   for (const std::string& path : o.data) {
+    EpisodeReader::verify_in_child(path);  // a file that crashes libhdf5 is refused, not fatal
     const std::vector<std::string> demos = EpisodeReader(path).demos();
     if (demos.empty()) throw Error(path, "holds no demonstrations");
     const EpisodeSplit split = split_episodes(demos, recipe.val_fraction, o.seed);

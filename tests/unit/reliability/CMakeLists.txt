@@ -9,7 +9,8 @@ vtla_add_test(test_reliability
   LINK vtla::vtla ${HDF5_C_LIBRARIES} ZLIB::ZLIB)
 target_include_directories(test_reliability PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(test_reliability PRIVATE VTLA_CLI="$<TARGET_FILE:vtla_cli>"
-  VTLA_TEST_BROKEN_DIR="${CMAKE_BINARY_DIR}/tests/plugins/broken")
+  VTLA_TEST_BROKEN_DIR="${CMAKE_BINARY_DIR}/tests/plugins/broken"
+  VTLA_FUZZ_UPSTREAM_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/upstream")
 if(VTLA_WITH_SIM)
   target_compile_definitions(test_reliability PRIVATE VTLA_TEST_WITH_SIM=1)
 endif()

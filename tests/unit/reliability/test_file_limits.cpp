@@ -180,6 +180,31 @@ TEST(FileLimits, AnHdf5DatasetWithUnwrittenChunksIsRefused) {
                  [&] { EpisodeReader(path).read("demo_0", false); });
 }
 
+TEST(FileLimits, AnEpisodeFileThatCrashesLibhdf5IsRefusedByTheVerificationChild) {
+  // A fuzzed file whose local heap makes libhdf5 1.10 copy into NULL (SIGSEGV in any process
+  // that reads it); verify_in_child turns that into an Error and this process goes on.
+  const std::string crash = std::string(VTLA_FUZZ_UPSTREAM_DIR) + "/episode/libhdf5_local_heap_null_copy.hdf5";
+  try {
+    EpisodeReader::verify_in_child(crash, 60);
+    FAIL() << "the crashing file was not refused";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("libhdf5_local_heap_null_copy.hdf5"), std::string::npos) << m;
+    EXPECT_NE(m.find("verification child"), std::string::npos) << m;
+    EXPECT_NE(m.find("corrupt or hostile file"), std::string::npos) << m;
+  }
+  // A good file passes; a refused one gives the reader's own message.
+  const std::string good = path_of("verify_good.hdf5");
+  H5Fclose(gzip_episode_for_editing(good));
+  EXPECT_NO_THROW(EpisodeReader::verify_in_child(good, 60));
+  try {
+    EpisodeReader::verify_in_child(claiming_episode("verify_claims.h5", 1ull << 25), 60);
+    FAIL() << "the claiming file was not refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("stores 0 bytes"), std::string::npos) << e.what();
+  }
+}
+
 std::string u64le(uint64_t v) {
   std::string out(8, '\0');
   std::memcpy(out.data(), &v, 8);

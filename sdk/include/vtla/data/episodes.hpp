@@ -103,6 +103,14 @@ class VTLA_API EpisodeReader {
   // The whole demo. With `load_images` false, base_rgb/wrist_rgb stay empty (cheap).
   Episode read(const std::string& demo, bool load_images = true) const;
 
+  // Reads the whole file (every demo, images included) once in a forked child process, for files
+  // from others: libhdf5 1.10 crashes on some corrupt files (a NULL copy in its metadata cache)
+  // that no check before the call can recognise. Returns when the read succeeds; throws the
+  // read's own Error, or an Error naming the signal when the read killed the child or ran past
+  // `timeout_s` (then the child is killed). Costs one extra read of the file; call it before
+  // threads that hold locks libhdf5 or malloc need exist in the child (only this thread does).
+  static void verify_in_child(const std::string& path, double timeout_s = 600);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
