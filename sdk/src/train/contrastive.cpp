@@ -4,6 +4,7 @@
 #include <torch/torch.h>
 
 #include "vtla/core/error.hpp"
+#include "vtla/train/process_group.hpp"
 
 namespace vtla::train {
 
@@ -81,6 +82,41 @@ torch::Tensor cross_sensor_bce(const torch::Tensor& anchor, const torch::Tensor&
                                         shape_of(head->weight));
   const torch::Tensor logits = head->forward(normalized(anchor) * normalized(candidate)).squeeze(1);
   return F::binary_cross_entropy_with_logits(logits, labels.to(logits.dtype()));
+}
+
+namespace {
+
+// Identity forward, gradient times `scale` backward.
+struct ScaleGradient : torch::autograd::Function<ScaleGradient> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x, double scale) {
+    ctx->saved_data["scale"] = scale;
+    return x.clone();
+  }
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx, torch::autograd::variable_list grad) {
+    return {grad[0] * ctx->saved_data["scale"].toDouble(), torch::Tensor()};
+  }
+};
+
+}  // namespace
+
+torch::Tensor gather_features(const torch::Tensor& local, ProcessGroup& group, const std::string& what) {
+  if (local.dim() != 2) throw Error(what, "expected [N, D] features, got " + shape_of(local));
+  const int64_t world = group.world(), rank = group.rank(), n = local.size(0);
+  // The shapes first: a rank with another N or D would make the sum below mix rows.
+  std::vector<torch::Tensor> shape = {torch::tensor({static_cast<double>(n), static_cast<double>(local.size(1))}, torch::kDouble)};
+  const std::vector<double> mine = {static_cast<double>(n), static_cast<double>(local.size(1))};
+  group.allreduce_sum(shape, what + " (shapes)");
+  if (shape[0][0].item<double>() != mine[0] * world || shape[0][1].item<double>() != mine[1] * world)
+    throw Error(what, "ranks hold features of different shapes (this rank " + shape_of(local) + ")");
+  // Each rank writes its rows into its slot of a zero tensor; the sum over ranks fills them all.
+  std::vector<torch::Tensor> all = {torch::zeros({world * n, local.size(1)}, local.options().requires_grad(false))};
+  all[0].narrow(0, rank * n, n).copy_(local.detach());
+  group.allreduce_sum(all, what);
+  std::vector<torch::Tensor> parts;
+  if (rank > 0) parts.push_back(all[0].narrow(0, 0, rank * n));
+  parts.push_back(ScaleGradient::apply(local, static_cast<double>(world)));
+  if (rank + 1 < world) parts.push_back(all[0].narrow(0, (rank + 1) * n, (world - rank - 1) * n));
+  return torch::cat(parts, 0);
 }
 
 void clamp_logit_scale_(torch::Tensor& logit_scale) {

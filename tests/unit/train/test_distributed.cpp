@@ -15,6 +15,7 @@
 
 #include "vtla/core/error.hpp"
 #include "vtla/train/batch_sampler.hpp"
+#include "vtla/train/contrastive.hpp"
 #include "vtla/train/dist_env.hpp"
 #include "vtla/train/grad_buckets.hpp"
 #include "vtla/train/launcher.hpp"
@@ -215,6 +216,52 @@ TEST(Rank, Collectives) {
   g.rank0_done("a checkpoint");
   if (r == 1) EXPECT_GE(seconds_since(t0), 0.4);
   g.barrier("the last barrier");
+}
+
+// A CLIP step on a global batch of 8 through a linear "encoder" W and the temperature s': the
+// 1-process loss and gradients, and (as each of 2 ranks holding 4 rows) gather_features, the loss
+// on every rank and the trainer's gradient average. Both in float64, so 1e-5 measures the method.
+struct ContrastiveStep {
+  torch::Tensor loss, grad_w, grad_s, gathered;
+};
+
+ContrastiveStep contrastive_step(int rank, int world, ProcessGroup* group) {
+  torch::manual_seed(5);
+  const torch::Tensor a = torch::randn({8, 6}, torch::kDouble), b = a + 0.5 * torch::randn({8, 6}, torch::kDouble);
+  torch::Tensor w = (torch::eye(6, torch::kDouble) + 0.1 * torch::randn({6, 6}, torch::kDouble)).requires_grad_(true);
+  torch::Tensor s = torch::tensor(kClipLogitScaleInit, torch::kDouble).requires_grad_(true);
+  const int64_t n = 8 / world;
+  torch::Tensor fa = torch::matmul(a.narrow(0, rank * n, n), w), fb = torch::matmul(b.narrow(0, rank * n, n), w);
+  if (group) fa = gather_features(fa, *group, "the image features"), fb = gather_features(fb, *group, "the text features");
+  ContrastiveStep out;
+  out.gathered = fa.detach().clone();
+  out.loss = clip_loss(fa, fb, s);
+  out.loss.backward();
+  std::vector<torch::Tensor> grads = {w.grad(), s.grad()};
+  if (group) {
+    group->allreduce_sum(grads, "the gradient average");
+    for (auto& g : grads) g /= world;
+  }
+  out.grad_w = grads[0], out.grad_s = grads[1];
+  return out;
+}
+
+TEST(Rank, ContrastiveGather) {
+  if (!in_a_job()) GTEST_SKIP() << "runs as a rank of ProcessGroup.ContrastiveGatherStepIsTheOneProcessStep";
+  ProcessGroup g(job(20));
+  const ContrastiveStep one = contrastive_step(0, 1, nullptr), two = contrastive_step(g.rank(), 2, &g);
+  EXPECT_TRUE(two.gathered.allclose(one.gathered, 0, 1e-12)) << "the gathered features are the global batch's";
+  EXPECT_NEAR(two.loss.item<double>(), one.loss.item<double>(), 1e-5);
+  EXPECT_LE((two.grad_w - one.grad_w).abs().max().item<double>(), 1e-5) << "the encoder's gradient";
+  EXPECT_LE((two.grad_s - one.grad_s).abs().max().item<double>(), 1e-5) << "the temperature's gradient";
+  // Ranks that disagree on N are named, not mixed.
+  const std::string e = error_of([&] { gather_features(torch::zeros({g.rank() + 2, 6}), g, "uneven features"); });
+  EXPECT_NE(e.find("uneven features: ranks hold features of different shapes"), std::string::npos) << e;
+}
+
+TEST(ProcessGroup, ContrastiveGatherStepIsTheOneProcessStep) {
+  const std::string e = run_as_ranks("ContrastiveGather");
+  EXPECT_EQ(e, "") << e;
 }
 
 TEST(ProcessGroup, Collectives) {

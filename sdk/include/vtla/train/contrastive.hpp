@@ -4,12 +4,16 @@
 // CLIP's, and AnyTouch's cross-sensor matching BCE. Every function L2-normalises the features it
 // is given (rows of [N, D]), so callers pass raw encoder outputs; row i of each input is one
 // sample (an image with its caption, a tactile frame with its video frame and object text).
+#include <string>
+
 #include <torch/nn/modules/linear.h>
 #include <torch/types.h>
 
 #include "vtla/export.hpp"
 
 namespace vtla::train {
+
+class ProcessGroup;
 
 // CLIP's temperature: logit scale s' with s = exp(s') multiplying cosine similarities; initialised
 // to ln(1/0.07) and clamped to [0, ln 100] after every optimiser step (open_clip).
@@ -47,6 +51,14 @@ VTLA_API torch::Tensor trimodal_loss(const torch::Tensor& vision, const torch::T
 // Linear(D, 1).
 VTLA_API torch::Tensor cross_sensor_bce(const torch::Tensor& anchor, const torch::Tensor& candidate,
                                         const torch::Tensor& labels, torch::nn::Linear& head);
+
+// Data parallel (open_clip's gather): every rank's [N, D] features in rank order, so each rank
+// computes the loss over the global batch of world x N. The other ranks' rows are copies without
+// gradient; the local rows keep theirs, multiplied by the world size in the backward pass, so that
+// the trainer's gradient average over the ranks (GradientBuckets::average) gives every parameter,
+// before the gather (an encoder) and after it (a temperature), the gradient of the 1-process step
+// on the global batch. N and D must be equal on all ranks; `what` names the call in errors.
+VTLA_API torch::Tensor gather_features(const torch::Tensor& local, ProcessGroup& group, const std::string& what);
 
 // Clamps CLIP's logit scale into [0, ln 100] in place, without recording the operation for autograd.
 VTLA_API void clamp_logit_scale_(torch::Tensor& logit_scale);
