@@ -58,23 +58,23 @@ int64_t inflated_size(const std::vector<uint8_t>& in, size_t in_size, uint64_t c
 
 }  // namespace
 
-void check_chunks(hid_t ds, uint64_t elements, size_t file_elem_size, const std::string& file, const std::string& path) {
+void check_chunks(hid_t ds, hid_t dcpl, uint64_t elements, size_t file_elem_size, const std::string& file,
+                  const std::string& path) {
   const std::string where = file + ":" + path;
-  Hid dcpl(H5Dget_create_plist(ds));
-  if (!dcpl.valid() || H5Pget_layout(dcpl.get()) != H5D_CHUNKED || elements == 0) return;
-  const Pipeline pipeline = supported_pipeline(dcpl.get(), where);
+  if (H5Pget_layout(dcpl) != H5D_CHUNKED || elements == 0) return;
+  const Pipeline pipeline = supported_pipeline(dcpl, where);
 
   Hid space(H5Dget_space(ds));
   const int rank = H5Sget_simple_extent_ndims(space.get());
   hsize_t dims[kMaxRank] = {0}, chunk[kMaxRank] = {0};
   if (rank <= 0 || rank > kMaxRank || H5Sget_simple_extent_dims(space.get(), dims, nullptr) != rank ||
-      H5Pget_chunk(dcpl.get(), rank, chunk) != rank)
+      H5Pget_chunk(dcpl, rank, chunk) != rank)
     fail(file, path, "cannot read the chunk shape");
-  uint64_t chunk_bytes = file_elem_size, grid = 1;
+  uint64_t chunk_bytes = file_elem_size, grid = 1, along[kMaxRank] = {0};  // along[d]: chunks along dimension d
   for (int d = 0; d < rank; ++d) {
     if (chunk[d] == 0) throw Error(where, "refused: chunk dimension " + std::to_string(d) + " is 0 (corrupt)");
-    const uint64_t along = (dims[d] + chunk[d] - 1) / chunk[d];
-    if (__builtin_mul_overflow(chunk_bytes, chunk[d], &chunk_bytes) || __builtin_mul_overflow(grid, along, &grid))
+    along[d] = (dims[d] + chunk[d] - 1) / chunk[d];
+    if (__builtin_mul_overflow(chunk_bytes, chunk[d], &chunk_bytes) || __builtin_mul_overflow(grid, along[d], &grid))
       throw Error(where, "refused: the chunk shape overflows (corrupt)");
   }
   hsize_t stored = 0;
@@ -93,9 +93,8 @@ void check_chunks(hid_t ds, uint64_t elements, size_t file_elem_size, const std:
   for (uint64_t c = 0; c < grid; ++c) {
     uint64_t rest = c;
     for (int d = rank - 1; d >= 0; --d) {
-      const uint64_t along = (dims[d] + chunk[d] - 1) / chunk[d];
-      offset[d] = (rest % along) * chunk[d];
-      rest /= along;
+      offset[d] = (rest % along[d]) * chunk[d];
+      rest /= along[d];
     }
     unsigned mask = 0;
     haddr_t addr = HADDR_UNDEF;

@@ -289,14 +289,10 @@ constexpr uint64_t kMaxFilterExpansion = 1100;
 // A dataset's shape is a header field: memory is allocated from it only when the file stores the
 // bytes that fill it. Without this a few-KB file claims a 4 GiB array of fill values (a chunked
 // dataset never written, a contiguous one with no address) and the reader allocates it.
-void check_stored_bytes(hid_t ds, uint64_t n, size_t file_elem_size, const std::string& file,
-                        const std::string& path) {
-  if (n == 0) return;
-  uint64_t bytes = 0;
-  if (__builtin_mul_overflow(n, static_cast<uint64_t>(file_elem_size), &bytes))
-    throw Error(file + ":" + path, "refused: the dataset's shape and type need over 2^64 bytes");
-  Hid dcpl(H5Dget_create_plist(ds));
-  const bool filtered = dcpl.valid() && H5Pget_nfilters(dcpl.get()) > 0;
+// `bytes`: what the shape and the file's element type need.
+void check_stored_bytes(hid_t ds, hid_t dcpl, uint64_t bytes, const std::string& file, const std::string& path) {
+  if (bytes == 0) return;
+  const bool filtered = H5Pget_nfilters(dcpl) > 0;
   const uint64_t storage = H5Dget_storage_size(ds);
   uint64_t covered = 0;
   if (__builtin_mul_overflow(storage, filtered ? kMaxFilterExpansion : 1, &covered)) covered = UINT64_MAX;
@@ -308,22 +304,19 @@ void check_stored_bytes(hid_t ds, uint64_t n, size_t file_elem_size, const std::
 
 // libhdf5 trusts a contiguous dataset's address and reads through bad pointers when the data it
 // names lies past the end of the file (a truncated or hand-edited file): check the extent first.
-void check_contiguous_extent(hid_t ds, uint64_t n, size_t file_elem_size, const std::string& file,
-                             const std::string& path) {
-  Hid dcpl(H5Dget_create_plist(ds));
-  if (!dcpl.valid() || H5Pget_layout(dcpl.get()) != H5D_CONTIGUOUS) return;
+void check_contiguous_extent(hid_t ds, hid_t dcpl, uint64_t bytes, const std::string& file, const std::string& path) {
+  if (H5Pget_layout(dcpl) != H5D_CONTIGUOUS) return;
   const haddr_t offset = H5Dget_offset(ds);
   if (offset == HADDR_UNDEF) return;  // no storage: check_stored_bytes has refused a non-empty one
-  uint64_t bytes = 0, end = 0;
-  const bool too_big = __builtin_mul_overflow(n, static_cast<uint64_t>(file_elem_size), &bytes);
   // The layout message records the storage size separately from the shape; libhdf5 sizes its
   // buffers from one and copies by the other.
   const hsize_t storage = H5Dget_storage_size(ds);
-  if (too_big || storage != bytes)
+  if (storage != bytes)
     throw Error(file + ":" + path, "refused: the dataset's storage holds " + std::to_string(storage) +
                                        " bytes, its shape and type need " + std::to_string(bytes) + " (corrupt)");
   Hid fid(H5Iget_file_id(ds));
   hsize_t file_size = 0;
+  uint64_t end = 0;
   if (!fid.valid() || H5Fget_filesize(fid.get(), &file_size) < 0) fail(file, path, "cannot read the file size");
   if (__builtin_add_overflow(static_cast<uint64_t>(offset), bytes, &end) || end > file_size)
     throw Error(file + ":" + path, "refused: the dataset's " + std::to_string(bytes) + " bytes at offset " +
@@ -350,9 +343,13 @@ std::vector<int64_t> read_impl(hid_t parent, const std::string& name, std::vecto
                                        (cls == H5T_FLOAT ? "4 or 8" : "1, 2, 4 or 8") + " bytes)");
   std::vector<int64_t> shape = shape_of(ds.get());
   const uint64_t n = checked_elements(shape, sizeof(T), file, path);
-  check_stored_bytes(ds.get(), n, elem_size, file, path);
-  check_contiguous_extent(ds.get(), n, elem_size, file, path);
-  check_chunks(ds.get(), n, elem_size, file, path);
+  // No overflow: n is at most 2^32 (4 GiB of uint8) and an element at most 8 bytes.
+  const uint64_t file_bytes = n * elem_size;
+  Hid dcpl(H5Dget_create_plist(ds.get()));
+  if (!dcpl.valid()) fail(file, path, "cannot read the dataset's storage properties");
+  check_stored_bytes(ds.get(), dcpl.get(), file_bytes, file, path);
+  check_contiguous_extent(ds.get(), dcpl.get(), file_bytes, file, path);
+  check_chunks(ds.get(), dcpl.get(), n, elem_size, file, path);
   out.resize(static_cast<size_t>(n));
   if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail(file, path, "cannot read dataset");

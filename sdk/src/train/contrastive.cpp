@@ -12,11 +12,7 @@ namespace {
 
 namespace F = torch::nn::functional;
 
-std::string shape_of(const torch::Tensor& t) {
-  std::string s = "[";
-  for (int64_t i = 0; i < t.dim(); ++i) s += (i ? ", " : "") + std::to_string(t.size(i));
-  return s + "]";
-}
+std::string shape_of(const torch::Tensor& t) { return shape_string(t.sizes().vec()); }
 
 // Both [N, D] with the same N and D (a pair of towers' outputs for the same N samples).
 void check_pair(const char* what, const torch::Tensor& a, const torch::Tensor& b) {
@@ -93,6 +89,7 @@ struct ScaleGradient : torch::autograd::Function<ScaleGradient> {
     return x.clone();
   }
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx, torch::autograd::variable_list grad) {
+    // One gradient per forward argument: `scale` is a number, so it gets none (an undefined tensor).
     return {grad[0] * ctx->saved_data["scale"].toDouble(), torch::Tensor()};
   }
 };
@@ -102,11 +99,11 @@ struct ScaleGradient : torch::autograd::Function<ScaleGradient> {
 torch::Tensor gather_features(const torch::Tensor& local, ProcessGroup& group, const std::string& what) {
   if (local.dim() != 2) throw Error(what, "expected [N, D] features, got " + shape_of(local));
   const int64_t world = group.world(), rank = group.rank(), n = local.size(0);
-  // The shapes first: a rank with another N or D would make the sum below mix rows.
-  std::vector<torch::Tensor> shape = {torch::tensor({static_cast<double>(n), static_cast<double>(local.size(1))}, torch::kDouble)};
-  const std::vector<double> mine = {static_cast<double>(n), static_cast<double>(local.size(1))};
+  // The shapes first: a rank with another N or D would make the sum below mix rows. Every rank
+  // sees the same sum, which equals world x its own shape on all of them only when all agree.
+  std::vector<torch::Tensor> shape = {torch::tensor(local.sizes().vec(), torch::kDouble)};
   group.allreduce_sum(shape, what + " (shapes)");
-  if (shape[0][0].item<double>() != mine[0] * world || shape[0][1].item<double>() != mine[1] * world)
+  if (!shape[0].equal(torch::tensor(local.sizes().vec(), torch::kDouble) * world))
     throw Error(what, "ranks hold features of different shapes (this rank " + shape_of(local) + ")");
   // Each rank writes its rows into its slot of a zero tensor; the sum over ranks fills them all.
   std::vector<torch::Tensor> all = {torch::zeros({world * n, local.size(1)}, local.options().requires_grad(false))};
