@@ -6,7 +6,7 @@
 # same way: find_package(Vtla) + vtla_add_plugin(<name> SOURCES ... LINK vtla::nn).
 add_library(vtla_nn STATIC
   src/param_factory.cpp src/layers.cpp src/attention.cpp src/activations.cpp src/gemma.cpp
-  src/init_weights.cpp src/attention_plan.cpp)
+  src/init_weights.cpp src/attention_plan.cpp src/transformer_block.cpp)
 add_library(vtla::nn ALIAS vtla_nn)
 target_include_directories(vtla_nn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -13,7 +13,7 @@ else()
   find_library(VTLA_SENTENCEPIECE_TRAIN_LIB sentencepiece_train REQUIRED)
   set(VTLA_SENTENCEPIECE ${VTLA_SENTENCEPIECE_LIB} ${VTLA_SENTENCEPIECE_TRAIN_LIB} CACHE INTERNAL "")
 endif()
-vtla_add_plugin(text SOURCES text_encoder.cpp prompt_tokenizer.cpp LINK vtla::nn ${CMAKE_DL_LIBS})
+vtla_add_plugin(text SOURCES text_encoder.cpp text_tower.cpp prompt_tokenizer.cpp LINK vtla::nn ${CMAKE_DL_LIBS})
 
 add_library(vtla_text_spm MODULE spm_shim.cpp)
 target_link_libraries(vtla_text_spm PRIVATE ${VTLA_SENTENCEPIECE})

@@ -25,12 +25,20 @@ class ViTEncoder : public Encoder {
   LoadReport load_weights(const TensorMap& tensors, bool strict = true) override;
 
   const VitConfig& config() const { return cfg_; }
-  // [B,3,S,S] float images in [-1,1] -> [B, tokens_per_input, output_width].
-  torch::Tensor forward_images(const torch::Tensor& images);
+  // [B,3,S,S] float images in [-1,1] -> [B, tokens_per_input, output_width]. With `keep` (int64
+  // [B,K] patch indices), only those patch tokens enter the transformer (MAE's visible patches):
+  // [B, prefix + K, output_width] for pooling tokens.
+  // `sensor_rows` (int64 [B]) picks each sample's sensor-token row (flavour tac).
+  torch::Tensor forward_images(const torch::Tensor& images, const torch::Tensor& keep = {},
+                               const torch::Tensor& sensor_rows = {});
 
  private:
   torch::Tensor image_of(const Observation& obs, const std::string& key) const;
-  torch::Tensor sensor_prefix(int64_t batch) const;  // [B, tokens_per_sensor, D]
+  // The `<key>#keep` patch indices of an observation (README.md, "Visible patches"), or undefined.
+  torch::Tensor keep_of(const Observation& obs, const std::string& key, int64_t batch) const;
+  // The `<key>#sensor` rows of an observation, or undefined.
+  torch::Tensor sensor_rows_of(const Observation& obs, const std::string& key, int64_t batch) const;
+  torch::Tensor sensor_prefix(int64_t batch, const torch::Tensor& rows) const;  // [B, tokens_per_sensor, D]
 
   VitConfig cfg_;
   std::string type_;

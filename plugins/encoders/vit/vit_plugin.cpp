@@ -134,7 +134,7 @@ constexpr VtlaParamSpec kParams[] = {
 
 const VtlaFactory kFactories[] = {
     vtla::make_factory<vtla::Encoder, vtla::vit::ViTEncoder>(
-        "encoder.vit", "1.0.0",
+        "encoder.vit", "1.1.0",
         "ViT image/tactile encoder (CLIP, SigLIP with optional MAP head, AnyTouch-style sensor tokens); "
         "one set of weights over several observation keys",
         kParams),

@@ -9,6 +9,7 @@
 #include <torch/torch.h>
 
 #include "vit_encoder.hpp"
+#include "vit_patch_resample.hpp"
 #include "vtla/core/error.hpp"
 
 namespace vtla::vit {
@@ -129,6 +130,10 @@ LoadReport ViTEncoder::load_weights(const TensorMap& tensors, bool strict) {
     // torchvision's class_token [1,1,D] / pos_embedding [1,N,D], SigLIP's probe: same numbers.
     const bool reshapeable = target == "cls_token" || target == "pos_embed" || target == "head.probe";
     if (reshapeable && t.numel() == it->second.numel()) t = t.reshape(it->second.sizes());
+    // A kernel of another patch size (same width and channels): PI-resized (vit_patch_resample.hpp).
+    if (target == "patch_embed.weight" && t.dim() == 4 && t.size(0) == it->second.size(0) &&
+        t.size(1) == it->second.size(1) && t.size(2) == t.size(3) && t.size(2) != it->second.size(2))
+      t = resample_patch_kernel(t, it->second.size(2));
     if (t.sizes() != it->second.sizes()) throw Error(ctx, shapes(source, target, tensor, shape_of(it->second)));
     put(target, source, t);
   }

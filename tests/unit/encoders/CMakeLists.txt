@@ -1,5 +1,5 @@
 # encoder.vit and encoder.dual, loaded from the build's plugin directory through the registry.
-vtla_add_test(test_encoders SOURCES test_vit.cpp test_vit_weights.cpp test_dual.cpp)
+vtla_add_test(test_encoders SOURCES test_vit.cpp test_vit_weights.cpp test_vit_pretraining_inputs.cpp test_dual.cpp)
 add_dependencies(test_encoders vtla_plugin_vit vtla_plugin_dual)
 
 # encoder.torchscript against PyTorch (torchvision models made by /usr/bin/python3 at test time;
