@@ -91,3 +91,7 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/VtlaConfigVersion.cmake COM
 install(FILES ${CMAKE_BINARY_DIR}/VtlaConfig.cmake ${CMAKE_BINARY_DIR}/VtlaConfigVersion.cmake
   cmake/VtlaPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vtla)
 install(DIRECTORY configs/ DESTINATION ${VTLA_CONFIG_INSTALL_DIR})
+# The committed tiny encoders: the last place the weights search looks (beside share/vtla/configs).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/models/encoders)
+  install(DIRECTORY models/encoders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vtla/models/encoders)
+endif()

@@ -25,12 +25,16 @@ void add_act_command(CLI::App& app);
 void add_encode_command(CLI::App& app);
 void add_datagen_command(CLI::App& app);  // VTLA_WITH_SIM only
 void add_datagen_demos(CLI::App& datagen);  // VTLA_WITH_SIM only (cmd_datagen_demos.cpp)
+void add_datagen_vl_corpus(CLI::App& datagen);  // VTLA_WITH_SIM only (cmd_datagen_vl_corpus.cpp)
 void add_rollout_command(CLI::App& app);  // VTLA_WITH_SIM only
 void add_task_command(CLI::App& app);     // VTLA_WITH_SIM only (cmd_task.cpp)
 void add_objtac_command(CLI::App& app);
 void add_train_command(CLI::App& app);     // cmd_train.cpp
 void add_eval_command(CLI::App& app);      // cmd_eval.cpp
 void add_serve_command(CLI::App& app);     // cmd_serve.cpp
+void add_pretrain_command(CLI::App& app);  // cmd_pretrain.cpp: vision, tactile-mae
+void add_align_command(CLI::App& app);     // cmd_pretrain.cpp
+void add_probe_command(CLI::App& app);     // cmd_probe.cpp
 
 // Shared helpers (common.cpp).
 // A registry with every plugin found on the default search path.

@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   vtla::cli::add_train_command(app);
   vtla::cli::add_eval_command(app);
   vtla::cli::add_serve_command(app);
+  vtla::cli::add_pretrain_command(app);
+  vtla::cli::add_align_command(app);
+  vtla::cli::add_probe_command(app);
 #ifdef VTLA_WITH_SIM
   vtla::cli::add_datagen_command(app);
   vtla::cli::add_rollout_command(app);

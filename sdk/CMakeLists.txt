@@ -23,7 +23,7 @@ target_compile_definitions(vtla PRIVATE VTLA_SDK_BUILDING)
 target_include_directories(vtla PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OpenCV_INCLUDE_DIRS} ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(vtla PUBLIC vtla::core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json ${OpenCV_LIBS} ${HDF5_C_LIBRARIES} ZLIB::ZLIB ${CMAKE_DL_LIBS}
-          Boost::headers msgpackc-cxx Threads::Threads)
+          Boost::headers msgpackc-cxx Threads::Threads vtla_nn)
 if(VTLA_WITH_SIM)
   target_link_libraries(vtla PRIVATE mujoco::mujoco OpenGL::EGL assimp::assimp)
 endif()

@@ -135,6 +135,76 @@ presets:
   # 2.5e-5, cosine to 2.5e-6 at 30K; batch 32; EMA 0.99; crop 95% + rotation +-5 deg on non-wrist
   # cameras, colour jitter on all). Diffusion Policy from scratch (AdamW 1e-4, betas 0.95 / 0.999,
   # wd 1e-6, 500 warmup steps, cosine; EMA with its power-0.75 warmup to 0.9999; 200K steps,
+  # --- representation learning (the names of scales/tiny.yaml; AnyTouch / CLIP ViT-L/14 sizes) ---
+  vl_vision_siglip:
+    preset: cameras
+    inputs: [image]
+    pooling: map
+    projection: 0
+    init: scratch
+  vl_vision_clip:
+    preset: tactile_clip
+    inputs: [image]
+    pooling: cls
+    projection: 768
+  vl_text_siglip:     # SigLIP So400m's text tower
+    type: encoder.text
+    tokenizer: ../tokenizers/vl.model
+    vocab_size: 32000
+    width: 1152
+    max_length: 64
+    depth: 27
+    heads: 16
+    mlp_dim: 4304
+    causal: false
+    pooling: last
+    activation: gelu_tanh
+    projection: 1152
+  vl_text_clip:       # CLIP ViT-L/14's text tower
+    type: encoder.text
+    tokenizer: ../tokenizers/vl.model
+    vocab_size: 49408
+    width: 768
+    max_length: 77
+    depth: 12
+    heads: 12
+    causal: true
+    pooling: eot
+    activation: quick_gelu
+    projection: 768
+  touch_tower:
+    preset: tactile_tac
+    inputs: [tactile/touch]
+    pooling: tokens
+    projection: 0
+  mae_decoder: {width: 512, depth: 8, heads: 16}
+  pretrain_vl:
+    steps: 100000
+    batch: 4096
+    optimizer: {type: adamw, betas: [0.9, 0.98], eps: 1.0e-6, weight_decay: 0.2}
+    schedule: {type: cosine, peak_lr: 5.0e-4, warmup_steps: 2000, decay_steps: 100000, final_lr: 0.0}
+    clip_grad_norm: 1.0
+    validation: {fraction: 0.02, every: 2000, batches: 4}
+    checkpoint: {every: 2000, keep: 3}
+    log_every: 100
+  pretrain_mae:       # MAE: lr 1.5e-4 x batch/256
+    steps: 50000
+    batch: 256
+    optimizer: {type: adamw, betas: [0.9, 0.95], eps: 1.0e-8, weight_decay: 0.05}
+    schedule: {type: cosine, peak_lr: 1.5e-4, warmup_steps: 2000, decay_steps: 50000, final_lr: 0.0}
+    clip_grad_norm: 0.0
+    validation: {fraction: 0.1, every: 2000, batches: 4}
+    checkpoint: {every: 2000, keep: 3}
+    log_every: 100
+  align_recipe:       # AnyTouch stage 2
+    steps: 20000
+    batch: 256
+    optimizer: {type: adamw, betas: [0.9, 0.99], eps: 1.0e-8, weight_decay: 0.1}
+    schedule: {type: cosine, peak_lr: 2.0e-4, warmup_steps: 1000, decay_steps: 20000, final_lr: 0.0}
+    clip_grad_norm: 0.0
+    validation: {fraction: 0.1, every: 1000, batches: 4}
+    checkpoint: {every: 1000, keep: 3}
+    log_every: 100
   # batch 32, 2 observation steps; random crop only, no clipping).
   train_pi0:
     steps: 30000

@@ -177,3 +177,72 @@ presets:
     checkpoint: {every: 500, keep: 3}
     log_every: 25
     loader: {workers: 1, prefetch: 4}
+  # --- representation learning (docs/representations.md; configs/pretrain/*.yaml name these) -----
+  # One geometry for every pretrained vision tower: the cameras' 64 px / patch 16 (a 4 x 4 grid).
+  # The tactile blocks (32 px / patch 8, the same 4 x 4 grid) load a tower through encoder.vit's
+  # PI-resize of the patch kernel, so one file serves both.
+  vl_vision_siglip:   # SigLIP: no class token, pooled by its MAP head
+    preset: cameras
+    inputs: [image]
+    pooling: map
+    projection: 0
+    init: scratch
+  vl_vision_clip:     # CLIP: CLS -> visual projection (no bias)
+    preset: tactile_clip
+    inputs: [image]
+    image_size: 64
+    patch_size: 16
+    pooling: cls
+    projection: 64
+  vl_text_siglip:     # SigLIP text tower: bidirectional, pooled at the last position, projected
+    type: encoder.text
+    tokenizer: ../tokenizers/vl.model
+    vocab_size: 512
+    width: 64
+    max_length: 64    # corpus captions and ObjTac's texts (description + labels) fit
+    depth: 2
+    heads: 2
+    causal: false
+    pooling: last
+    activation: gelu_tanh
+    projection: 64
+  vl_text_clip:       # CLIP text tower: causal, pooled at end-of-text
+    preset: vl_text_siglip
+    causal: true
+    pooling: eot
+    activation: quick_gelu
+  touch_tower:        # Tac-ViT / SA-ViT: the tactile_tac block's trunk (tokens, no projection)
+    preset: tactile_tac
+    inputs: [tactile/touch]
+    pooling: tokens
+    projection: 0
+  mae_decoder: {width: 32, depth: 1, heads: 2}   # MAE's decoder, scaled down (ViT-B: 512 wide, 8 deep)
+  # Step counts: what fits a few minutes per stage on this machine's 2 cores (scripts/pretrain runs
+  # all four stages and the probes in about 20 minutes); the results pages report what they reach.
+  pretrain_vl:        # open_clip-style: AdamW (0.9, 0.98), eps 1e-6, wd 0.1 (not on 1-D / temperatures)
+    steps: 600
+    batch: 128
+    optimizer: {type: adamw, betas: [0.9, 0.98], eps: 1.0e-6, weight_decay: 0.1}
+    schedule: {type: cosine, peak_lr: 1.0e-3, warmup_steps: 60, decay_steps: 600, final_lr: 1.0e-5}
+    clip_grad_norm: 1.0
+    validation: {fraction: 0.1, every: 150, batches: 4}
+    checkpoint: {every: 150, keep: 2}
+    log_every: 25
+  pretrain_mae:       # MAE: AdamW (0.9, 0.95), wd 0.05; lr 1.5e-4 x batch/256 at ViT-B, 1e-3 here (tiny, from scratch)
+    steps: 1000
+    batch: 128
+    optimizer: {type: adamw, betas: [0.9, 0.95], eps: 1.0e-8, weight_decay: 0.05}
+    schedule: {type: cosine, peak_lr: 1.0e-3, warmup_steps: 50, decay_steps: 1000, final_lr: 1.0e-5}
+    clip_grad_norm: 0.0
+    validation: {fraction: 0.15, every: 250, batches: 4}
+    checkpoint: {every: 250, keep: 2}
+    log_every: 25
+  align_recipe:       # AnyTouch stage 2: AdamW (0.9, 0.99), wd 0.1, lr 2e-4, no clipping, cosine
+    steps: 600
+    batch: 48
+    optimizer: {type: adamw, betas: [0.9, 0.99], eps: 1.0e-8, weight_decay: 0.1}
+    schedule: {type: cosine, peak_lr: 2.0e-4, warmup_steps: 30, decay_steps: 600, final_lr: 2.0e-6}
+    clip_grad_norm: 0.0
+    validation: {fraction: 0.15, every: 100, batches: 1}
+    checkpoint: {every: 150, keep: 2}
+    log_every: 25

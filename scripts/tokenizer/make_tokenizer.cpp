@@ -1,6 +1,7 @@
 // Trains the SDK's tiny SentencePiece tokenizer (configs/tokenizers/tiny.model) from a corpus of
 // task prompts with the SentencePiece trainer library. Independent of the SDK: build and run it with
-// scripts/tokenizer/make_tiny_tokenizer.sh. Gemma-like settings: BPE, identity normalisation,
+// scripts/tokenizer/make_tiny_tokenizer.sh (which also trains configs/tokenizers/vl.model from the
+// vision-language captions with the same settings). Gemma-like settings: BPE, identity normalisation,
 // "\n" as a user-defined piece, byte fallback (no prompt is ever <unk>), digits split, no dummy
 // prefix, ids pad 0 / eos 1 / bos 2 / unk 3 as Gemma's.
 //   make_tokenizer <corpus.txt> <output prefix> [vocab_size]

@@ -45,7 +45,7 @@ list(FILTER VTLA_FUZZ_CORE_SOURCES EXCLUDE REGEX "/(interfaces|module|registry|t
 set(VTLA_FUZZ_SDK_SOURCES
   data/arrays.cpp data/atomic_dir.cpp data/atomic_file.cpp data/episode_reader.cpp data/episode_validate.cpp data/h5_chunk_check.cpp data/h5_util.cpp
   data/episode_writer.cpp
-  objtac/dataset.cpp objtac/io.cpp objtac/meta.cpp objtac/sync.cpp
+  objtac/dataset.cpp objtac/io.cpp objtac/meta.cpp objtac/sensor.cpp objtac/sync.cpp
   policy/presets.cpp
   serve/key_map.cpp serve/wire.cpp
   tactile/forces_csv.cpp tactile/layout.cpp tactile/normalise.cpp tactile/resize.cpp tactile/sensor_model.cpp

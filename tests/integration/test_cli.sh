@@ -68,7 +68,7 @@ expect_ok act "actions \[1, 10, 10\]" -- "$vtla" act configs/variants/omnivtla.y
 if cmp -s "$tmp/chunk1.safetensors" "$tmp/chunk2.safetensors"; then ok; else bad "act: the same seed gave a different chunk"; fi
 expect_ok act.out "commands/tool_pose +F64 +\[1, 10, 4, 4\]" -- "$vtla" weights inspect "$tmp/chunk1.safetensors"
 expect_ok act.out.ik "commands/ik_converged +BOOL +\[1, 10\]" -- "$vtla" weights inspect "$tmp/chunk1.safetensors"
-expect_error act.noinit "needs .*siglip_vision.safetensors.*vtla pretrain.*--random-init" -- env VTLA_WEIGHTS_DIR="$tmp/none" \
+expect_error act.noinit "needs .*siglip_vision.safetensors.*vtla pretrain.*--random-init" -- env VTLA_WEIGHTS_DIR="$tmp/none" VTLA_WEIGHTS_FALLBACK=0 \
   "$vtla" act configs/variants/omnivtla.yaml --obs "$tmp/obs.safetensors" --out "$tmp/x.safetensors"
 "$vtla" act configs/variants/vla_pi0.yaml --random-init --example-obs "$tmp/obs_notac.safetensors" >/dev/null 2>&1
 expect_error act.missing "missing observation 'tactile/gripper' \[108, 3\]" -- "$vtla" act configs/variants/omnivtla.yaml --random-init \

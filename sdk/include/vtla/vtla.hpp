@@ -21,6 +21,7 @@
 #include "vtla/data/episodes.hpp"
 #include "vtla/data/norm_stats.hpp"
 #include "vtla/objtac/format.hpp"
+#include "vtla/objtac/sensors.hpp"
 // Deployment (docs/deploy.md): the control loop, and the policy server behind `vtla serve`.
 #include "vtla/serve/control_loop.hpp"
 #include "vtla/serve/key_map.hpp"

@@ -1,4 +1,4 @@
-// ObjTacDataset: the folder scan, synchronised samples and object/trial splits.
+// ObjTacDataset: the folder scan (with each trial's sensor), synchronised samples and object/trial splits.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -41,7 +41,10 @@ ObjTacDataset::ObjTacDataset(std::string root, SyncOptions sync) : root_(std::mo
       if (entry.is_directory() && k >= 0) trials.emplace_back(k, name);
     }
     std::sort(trials.begin(), trials.end());
-    for (auto& t : trials) obj.trials.push_back(t.second);
+    for (auto& t : trials) {
+      obj.trial_sensors.push_back(read_objtac_trial_sensor((d / t.second).string()));
+      obj.trials.push_back(t.second);
+    }
     objects_.push_back(std::move(obj));
   }
 }
@@ -60,6 +63,27 @@ std::vector<TrialRef> ObjTacDataset::all_trials() const {
   return out;
 }
 
+std::vector<std::string> ObjTacDataset::sensors() const {
+  std::vector<std::string> out;
+  for (const ObjTacObject& o : objects_) out.insert(out.end(), o.trial_sensors.begin(), o.trial_sensors.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+const std::string& ObjTacDataset::trial_sensor(const TrialRef& ref) const {
+  (void)trial_dir(ref.object, ref.trial);  // the range checks
+  return objects_[ref.object].trial_sensors[ref.trial];
+}
+
+std::vector<TrialRef> ObjTacDataset::trials_of(const std::string& sensor) const {
+  std::vector<TrialRef> out;
+  for (size_t o = 0; o < objects_.size(); ++o)
+    for (size_t t = 0; t < objects_[o].trials.size(); ++t)
+      if (objects_[o].trial_sensors[t] == sensor) out.push_back({o, t});
+  return out;
+}
+
 std::vector<ObjTacSample> ObjTacDataset::samples(const TrialRef& ref, int64_t* dropped) const {
   const std::string dir = trial_dir(ref.object, ref.trial);
   const TactileStream tac = read_objtac_tactile(dir);
@@ -67,6 +91,7 @@ std::vector<ObjTacSample> ObjTacDataset::samples(const TrialRef& ref, int64_t* d
   const ByteArray video = read_objtac_video(dir);
   const std::vector<int64_t> idx = sync_indices(vts, tac.timestamps, sync_);
   const std::string text = objtac_text(objects_[ref.object].meta);
+  const std::string& sensor = objects_[ref.object].trial_sensors[ref.trial];
   const int64_t taxels = tac.forces.shape[1];
   std::vector<ObjTacSample> out;
   int64_t miss = 0;
@@ -86,6 +111,7 @@ std::vector<ObjTacSample> ObjTacDataset::samples(const TrialRef& ref, int64_t* d
                         std::vector<uint8_t>(video.row(static_cast<int64_t>(f)), video.row(static_cast<int64_t>(f)) + video.row_size()));
     s.forces = FloatArray({taxels, 3}, std::vector<float>(tac.forces.row(idx[f]), tac.forces.row(idx[f]) + tac.forces.row_size()));
     s.text = text;
+    s.sensor = sensor;
     out.push_back(std::move(s));
   }
   if (dropped) *dropped = miss;

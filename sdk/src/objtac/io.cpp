@@ -1,4 +1,5 @@
-// ObjTac trial files: tactile.safetensors, video.mp4 (OpenCV, mp4v) and video_timestamps.safetensors.
+// ObjTac trial files: tactile.safetensors, video.mp4 (OpenCV, mp4v), video_timestamps.safetensors and,
+// when the trial names its sensor, sensor.yaml.
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "data/atomic_dir.hpp"
+#include "objtac/sensor_record.hpp"
 #include "vtla/core/error.hpp"
 #include "vtla/core/safetensors.hpp"
 #include "vtla/objtac/format.hpp"
@@ -73,6 +75,7 @@ void write_objtac_trial(const std::string& object_dir, int64_t k, const ObjTacTr
   if (k < 0) throw Error(object_dir, "trial index must be >= 0");
   const fs::path dir = fs::path(object_dir) / ("trial_" + std::to_string(k));
   check_trial(trial, dir.string());
+  if (!trial.sensor.empty()) objtac::check_trial_sensor(trial.sensor, trial.tactile.forces.shape[1], dir.string());
   std::error_code ec;
   fs::create_directories(object_dir, ec);
   if (ec) throw Error(object_dir, "cannot create folder: " + ec.message());
@@ -89,6 +92,7 @@ void write_objtac_trial(const std::string& object_dir, int64_t k, const ObjTacTr
                      {"forces", StDtype::F32, tac.forces.shape, tac.forces.data.data(), tac.forces.data.size() * sizeof(float)}},
                     {{"format", "vtla-objtac"}, {"version", "1"}, {"units", "N"}});
   write_timestamps((tmp / "video_timestamps.safetensors").string(), trial.video_timestamps);
+  if (!trial.sensor.empty()) objtac::write_sensor_record(tmp.string(), trial.sensor);
 
   // OpenCV picks the container from the extension.
   const std::string video_path = (dir / "video.mp4").string();

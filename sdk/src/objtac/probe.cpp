@@ -70,7 +70,16 @@ ProbeReport run_objtac_probe(const ObjTacDataset& data, const ProbeOptions& o) {
   std::vector<Touch> touches;
   ProbeReport rep;
   rep.objects = data.objects().size();
-  for (const TrialRef& r : data.all_trials()) {
+  rep.sensor = o.sensor.empty() ? objtac_primary_sensor() : o.sensor;
+  const std::vector<TrialRef> probed = data.trials_of(rep.sensor);
+  rep.other_sensor_trials = data.all_trials().size() - probed.size();
+  if (probed.empty() && rep.other_sensor_trials > 0) {
+    std::string present;
+    for (const std::string& s : data.sensors()) present += (present.empty() ? "" : ", ") + s;
+    throw Error(data.root(), "has no trials touched by '" + rep.sensor + "' to probe (sensors present: " + present +
+                                 "; choose one with --sensor)");
+  }
+  for (const TrialRef& r : probed) {
     const ObjectMeta& m = data.objects()[r.object].meta;
     const int mat = static_cast<int>(std::find(materials.begin(), materials.end(), m.material) - materials.begin());
     for (auto& x : touch_features(read_objtac_tactile(data.trial_dir(r.object, r.trial))))
@@ -97,8 +106,12 @@ ProbeReport run_objtac_probe(const ObjTacDataset& data, const ProbeOptions& o) {
     if (tr.empty() || te.empty()) throw Error(data.root(), "the split leaves no touches on one side (too few objects or trials?)");
     rep.train_touches += static_cast<double>(tr.size()) / o.repeats;
     rep.test_touches += static_cast<double>(te.size()) / o.repeats;
-    rep.train_trials += static_cast<double>(split.train.size()) / o.repeats;
-    rep.test_trials += static_cast<double>(split.test.size()) / o.repeats;
+    // The split lists every sensor's trials; count the probed sensor's.
+    auto count = [&](const std::vector<TrialRef>& v) {
+      return static_cast<double>(std::count_if(v.begin(), v.end(), [&](const TrialRef& r) { return data.trial_sensor(r) == rep.sensor; }));
+    };
+    rep.train_trials += count(split.train) / o.repeats;
+    rep.test_trials += count(split.test) / o.repeats;
     // Standardise with the train split's statistics only.
     std::vector<double> mu(d, 0.0), sd(d, 0.0);
     for (const Touch* t : tr)

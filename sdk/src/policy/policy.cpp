@@ -15,6 +15,7 @@
 #include "vtla/core/fusion.hpp"
 #include "vtla/core/registry.hpp"
 #include "policy/weight_sources.hpp"
+#include "vtla/policy/pretrained_weights.hpp"
 
 namespace vtla {
 
@@ -100,10 +101,7 @@ void load_init_sources(Composition& c, const std::string& weights_dir) {
     try {
       if (src.block.rfind("policy.encoders.", 0) == 0) {
         auto& enc = c.encoders().at(std::stoul(src.block.substr(std::string("policy.encoders.").size())));
-        LoadReport r = enc->load_weights(tensors, /*strict=*/src.prefix.empty());
-        for (const auto& m : r.missing)
-          if (!src.prefix.empty() && m.rfind(src.prefix, 0) == 0)
-            throw Error("missing tensor '" + m + "'");
+        load_pretrained_encoder(*enc, std::move(tensors), "init '" + src.init.as_string() + "'", src.prefix);
       } else if (src.block == "policy.fusion") {
         c.fusion()->load_state_dict(tensors, src.prefix.empty());
       } else if (src.block == "policy.action_head") {

@@ -48,7 +48,7 @@ ConfigNode expand_presets(const ConfigNode& config) {
   ConfigNode empty = ConfigNode::map();
   ConfigNode out = config;
   out.erase("presets");
-  for (const char* block : {"policy", "train"})  // the composition and the training recipe
+  for (const char* block : {"policy", "train", "pretrain"})  // composition, training recipe, representation learning
     if (const ConfigNode* b = config.find(block)) {
       std::vector<std::string> stack;
       out.set(block, expand(*b, presets ? *presets : empty, stack), config.key_loc(block));

@@ -1,5 +1,7 @@
 #include "policy/weight_sources.hpp"
+#include "vtla/policy/pretrained_weights.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -43,18 +45,36 @@ std::string weights_dir(const std::string& dir) {
   return ".vtla-weights";
 }
 
+std::vector<std::string> weights_search_path(const std::string& dir) {
+  std::vector<std::string> out{weights_dir(dir)};
+  // The committed tiny encoders: models/encoders beside each config directory (the source tree's
+  // configs/ and the installed share/vtla/configs); VTLA_WEIGHTS_FALLBACK=0 searches the weights
+  // directory alone (to be sure a run uses weights it produced).
+  if (env("VTLA_WEIGHTS_FALLBACK") == "0") return out;
+  for (const auto& c : default_config_dirs()) {
+    const fs::path m = fs::path(c).parent_path() / "models" / "encoders";
+    std::error_code ec;
+    if (fs::is_directory(m, ec) && std::find(out.begin(), out.end(), m.string()) == out.end()) out.push_back(m.string());
+  }
+  return out;
+}
+
 std::string init_file(const InitSource& source, const std::string& dir) {
   const std::string& value = source.init.as_string();
   if (value == "scratch") return "";
   for (const auto& n : kNamed) {
     if (value != n.name) continue;
-    const fs::path p = fs::path(weights_dir(dir)) / n.file;
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec))
-      throw Error(source.init.loc().str() + ": " + source.block + (source.prefix.empty() ? "" : " (" + source.prefix + ")") +
-                  ": init '" + value + "' needs " + p.string() + ", which does not exist; it is produced by " +
-                  n.produced_by + " (or pass --random-init to compose with fresh weights)");
-    return p.string();
+    const std::vector<std::string> search = weights_search_path(dir);
+    std::string tried;
+    for (const auto& d : search) {
+      const fs::path p = fs::path(d) / n.file;
+      std::error_code ec;
+      if (fs::is_regular_file(p, ec)) return p.string();
+      tried += (tried.empty() ? "" : ", ") + p.string();
+    }
+    throw Error(source.init.loc().str() + ": " + source.block + (source.prefix.empty() ? "" : " (" + source.prefix + ")") +
+                ": init '" + value + "' needs " + n.file + ", which is in none of: " + tried +
+                "; it is produced by " + n.produced_by + " (or pass --random-init to compose with fresh weights)");
   }
   if (value.find(".safetensors") == std::string::npos) {
     std::string names = "scratch";
@@ -76,3 +96,21 @@ TensorMap load_init(const InitSource& source, const std::string& file) {
 }
 
 }  // namespace vtla::detail
+
+namespace vtla {
+
+std::string find_named_weights(const std::string& file, const std::string& dir) {
+  std::string tried;
+  for (const auto& d : detail::weights_search_path(dir)) {
+    const fs::path p = fs::path(d) / file;
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return p.string();
+    tried += (tried.empty() ? "" : ", ") + d;
+  }
+  std::string msg = "not found in the weights folders (" + tried + "; --weights-dir or $VTLA_WEIGHTS_DIR)";
+  for (const auto& n : detail::kNamed)
+    if (file == n.file) msg += "; it is made by " + std::string(n.produced_by);
+  throw Error(file, msg);
+}
+
+}  // namespace vtla

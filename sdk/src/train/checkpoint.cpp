@@ -4,6 +4,8 @@
 #include <torch/serialize.h>
 
 #include <algorithm>
+#include <functional>
+#include <vector>
 #include <filesystem>
 #include <fcntl.h>
 #include <unistd.h>
@@ -21,11 +23,14 @@ namespace {
 
 bool is_step_name(const std::string& s) { return !s.empty() && std::all_of(s.begin(), s.end(), ::isdigit); }
 
-bool complete(const fs::path& dir) {
+const std::vector<std::string> kPolicyCheckpointFiles = {"trainer_state.yaml", "weights.safetensors", "config.yaml",
+                                                          "raw_weights.safetensors", "optimizer.pt"};
+
+bool complete(const fs::path& dir, const std::vector<std::string>& files) {
   std::error_code ec;
-  return fs::is_regular_file(dir / "trainer_state.yaml", ec) && fs::is_regular_file(dir / "weights.safetensors", ec) &&
-         fs::is_regular_file(dir / "config.yaml", ec) &&
-         fs::is_regular_file(dir / "raw_weights.safetensors", ec) && fs::is_regular_file(dir / "optimizer.pt", ec);
+  for (const auto& f : files)
+    if (!fs::is_regular_file(dir / f, ec)) return false;
+  return true;
 }
 
 void fsync_dir(const fs::path& dir) {
@@ -45,8 +50,8 @@ TensorMap ema_state(const Policy& policy, const Ema& ema) {
 
 }  // namespace
 
-std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& policy, const Ema* ema,
-                             torch::optim::Optimizer& optimizer, int64_t keep) {
+std::string write_step_dir(const std::string& run_dir, int64_t step, const std::function<void(const std::string&)>& fill,
+                           int64_t keep) {
   const fs::path root = fs::path(run_dir) / "checkpoints";
   const fs::path final_dir = root / std::to_string(step);
   const fs::path tmp = root / (".tmp-" + std::to_string(step) + "-" + std::to_string(::getpid()));
@@ -54,33 +59,8 @@ std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& p
   try {
     fs::create_directories(root);
     fs::remove_all(tmp, ec);
-    if (ema) {
-      // The saved policy is the EMA: swap the averages in for the save, then the raw weights back.
-      const TensorMap raw = policy.state_dict();
-      TensorMap raw_copy;
-      {
-        torch::NoGradGuard no_grad;
-        for (const auto& [k, v] : raw) raw_copy[k] = v.detach().clone();
-      }
-      policy.load_state_dict(ema_state(policy, *ema), true);
-      try {
-        policy.save(tmp.string());
-      } catch (...) {
-        policy.load_state_dict(raw_copy, true);
-        throw;
-      }
-      policy.load_state_dict(raw_copy, true);
-    } else {
-      policy.save(tmp.string());
-    }
-    save_tensors((tmp / "raw_weights.safetensors").string(), policy.state_dict(), {{"format", "vtla-train-raw"}, {"step", std::to_string(step)}});
-    {
-      torch::serialize::OutputArchive archive;
-      optimizer.save(archive);
-      archive.save_to((tmp / "optimizer.pt").string());
-    }
-    eval::write_text_atomic((tmp / "trainer_state.yaml").string(),
-                            "# Written by vtla train: resume continues after this step.\nstep: " + std::to_string(step) + "\n");
+    fs::create_directories(tmp);
+    fill(tmp.string());
     // Into place in one step, also over an existing folder of the same step (data/atomic_dir.hpp).
     data::replace_dir(tmp, final_dir);
     // `last` -> <step>, replaced atomically (a new link renamed over the old).
@@ -116,7 +96,7 @@ std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& p
   return final_dir.string();
 }
 
-std::optional<std::string> latest_checkpoint(const std::string& run_dir) {
+std::optional<std::string> latest_step_dir(const std::string& run_dir, const std::vector<std::string>& required_files) {
   // The highest complete step directory, not `last`: a writer killed between renaming its step
   // into place and re-pointing `last` leaves `last` one checkpoint behind a complete newer one.
   const fs::path root = fs::path(run_dir) / "checkpoints";
@@ -124,10 +104,49 @@ std::optional<std::string> latest_checkpoint(const std::string& run_dir) {
   std::vector<int64_t> steps;
   for (const auto& entry : fs::directory_iterator(root, ec)) {
     const std::string n = entry.path().filename().string();
-    if (is_step_name(n) && complete(entry.path())) steps.push_back(std::stoll(n));
+    if (is_step_name(n) && complete(entry.path(), required_files)) steps.push_back(std::stoll(n));
   }
   if (steps.empty()) return std::nullopt;
   return (root / std::to_string(*std::max_element(steps.begin(), steps.end()))).string();
+}
+
+std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& policy, const Ema* ema,
+                             torch::optim::Optimizer& optimizer, int64_t keep) {
+  return write_step_dir(run_dir, step, [&](const std::string& dir) {
+    const fs::path tmp(dir);
+    fs::remove(tmp);  // Policy::save creates the folder itself
+    if (ema) {
+      // The saved policy is the EMA: swap the averages in for the save, then the raw weights back.
+      const TensorMap raw = policy.state_dict();
+      TensorMap raw_copy;
+      {
+        torch::NoGradGuard no_grad;
+        for (const auto& [k, v] : raw) raw_copy[k] = v.detach().clone();
+      }
+      policy.load_state_dict(ema_state(policy, *ema), true);
+      try {
+        policy.save(tmp.string());
+      } catch (...) {
+        policy.load_state_dict(raw_copy, true);
+        throw;
+      }
+      policy.load_state_dict(raw_copy, true);
+    } else {
+      policy.save(tmp.string());
+    }
+    save_tensors((tmp / "raw_weights.safetensors").string(), policy.state_dict(), {{"format", "vtla-train-raw"}, {"step", std::to_string(step)}});
+    {
+      torch::serialize::OutputArchive archive;
+      optimizer.save(archive);
+      archive.save_to((tmp / "optimizer.pt").string());
+    }
+    eval::write_text_atomic((tmp / "trainer_state.yaml").string(),
+                            "# Written by vtla train: resume continues after this step.\nstep: " + std::to_string(step) + "\n");
+  }, keep);
+}
+
+std::optional<std::string> latest_checkpoint(const std::string& run_dir) {
+  return latest_step_dir(run_dir, kPolicyCheckpointFiles);
 }
 
 int remove_stale_temporaries(const std::string& run_dir) {
@@ -147,7 +166,7 @@ int remove_stale_temporaries(const std::string& run_dir) {
 
 int64_t read_checkpoint(const std::string& dir, Policy& policy, Ema* ema, torch::optim::Optimizer& optimizer) {
   const fs::path d(dir);
-  if (!complete(d)) throw Error(dir, "not a complete training checkpoint (needs trainer_state.yaml, weights.safetensors, "
+  if (!complete(d, kPolicyCheckpointFiles)) throw Error(dir, "not a complete training checkpoint (needs trainer_state.yaml, weights.safetensors, "
                                      "raw_weights.safetensors, optimizer.pt)");
   const ConfigNode state = load_config((d / "trainer_state.yaml").string());
   const int64_t step = state.at("step").as_int();

@@ -22,27 +22,37 @@ const std::string kHeaderV1 = "step,epoch,loss,val_loss,lr,grad_norm,samples_per
 
 }  // namespace
 
-MetricsLog::MetricsLog(std::string csv_path, int64_t keep_through_step) : path_(std::move(csv_path)) {
+MetricsLog::MetricsLog(std::string csv_path, int64_t keep_through_step, std::vector<std::string> extra_columns)
+    : path_(std::move(csv_path)), extra_columns_(std::move(extra_columns)) {
   if (keep_through_step < 0) return;
   std::ifstream in(path_);
   if (!in) return;
   std::string line;
   std::getline(in, line);
-  if (line != kHeader && line != kHeaderV1) throw Error(path_, "is not a vtla train metrics.csv (header '" + line + "')");
+  const bool v1 = extra_columns_.empty() && line == kHeaderV1;
+  if (line != header() && !v1) throw Error(path_, "is not a metrics.csv of this run (header '" + line + "', expected '" + header() + "')");
+  const size_t n = 9 + extra_columns_.size();
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
     if (!line.empty() && line.back() == ',') f.emplace_back();  // getline drops a trailing empty field
-    if (f.size() != 8 && f.size() != 9) continue;  // a torn line cannot happen (atomic rewrites); skip anything odd
+    if (f.size() != n && !(v1 && f.size() == 8)) continue;  // a torn line cannot happen (atomic rewrites); skip anything odd
     MetricsRow r;
     r.step = std::stoll(f[0]), r.epoch = std::stoll(f[1]), r.loss = std::stod(f[2]);
     r.val_loss = f[3].empty() ? -1 : std::stod(f[3]);
     r.lr = std::stod(f[4]), r.grad_norm = std::stod(f[5]), r.samples_per_s = std::stod(f[6]), r.data_wait_fraction = std::stod(f[7]);
-    r.eval_success_rate = f.size() == 9 && !f[8].empty() ? std::stod(f[8]) : -1;
+    r.eval_success_rate = f.size() >= 9 && !f[8].empty() ? std::stod(f[8]) : -1;
+    for (size_t i = 9; i < f.size(); ++i) r.extra.push_back(f[i].empty() ? std::nan("") : std::stod(f[i]));
     if (r.step <= keep_through_step) rows_.push_back(r);
   }
+}
+
+std::string MetricsLog::header() const {
+  std::string h = kHeader;
+  for (const auto& c : extra_columns_) h += "," + c;
+  return h;
 }
 
 void MetricsLog::append(const MetricsRow& row) {
@@ -53,12 +63,16 @@ void MetricsLog::append(const MetricsRow& row) {
 void MetricsLog::write() const {
   std::ostringstream os;
   os.precision(9);
-  os << kHeader << "\n";
+  os << header() << "\n";
   for (const MetricsRow& r : rows_) {
     os << r.step << ',' << r.epoch << ',' << r.loss << ',';
     if (r.val_loss >= 0) os << r.val_loss;
     os << ',' << r.lr << ',' << r.grad_norm << ',' << r.samples_per_s << ',' << r.data_wait_fraction << ',';
     if (r.eval_success_rate >= 0) os << r.eval_success_rate;
+    for (size_t i = 0; i < extra_columns_.size(); ++i) {
+      os << ',';
+      if (i < r.extra.size() && std::isfinite(r.extra[i])) os << r.extra[i];
+    }
     os << "\n";
   }
   eval::write_text_atomic(path_, os.str());

@@ -17,7 +17,7 @@ using vtla::test::error_of;
 using vtla::test::make;
 
 const char* kTinyResnet =
-    "type: encoder.resnet\ninputs: [images/base, images/wrist]\nimage_size: 64\nwidth: 4\ngroup_size: 4\n"
+    "type: encoder.resnet\ninputs: [images/base, images/wrist]\nimage_size: 64\nwidth: 8\ngroup_size: 4\n"
     "num_keypoints: 8\nout_width: 12\n";
 
 vtla::Observation two_cameras(int64_t b, int64_t size = 64) {

@@ -204,7 +204,9 @@ TEST(Policy, SaveLoadRoundTripGivesTheSameChunk) {
 TEST(Policy, InitSourcesThatDoNotExistNameTheFileAndTheCommand) {
   PolicyOptions o;
   o.weights_dir = (fs::temp_directory_path() / "vtla_no_weights_here").string();
+  ::setenv("VTLA_WEIGHTS_FALLBACK", "0", 1);  // not the committed models/encoders either
   std::string msg = error_of([&] { Policy::from_config(variant("omnivtla"), registry(), o); });
+  ::unsetenv("VTLA_WEIGHTS_FALLBACK");
   EXPECT_NE(msg.find("siglip_vision.safetensors"), std::string::npos) << msg;
   EXPECT_NE(msg.find("vtla pretrain"), std::string::npos) << msg;
   EXPECT_NE(msg.find("--random-init"), std::string::npos) << msg;

@@ -6,10 +6,13 @@
 //   <root>/<object>/trial_<K>/tactile.safetensors   timestamps [N] F64 (s), forces [N, n_taxels, 3] F32 (N)
 //   <root>/<object>/trial_<K>/video.mp4             RGB frames (mp4v), nominally 30 FPS
 //   <root>/<object>/trial_<K>/video_timestamps.safetensors   timestamps [M] F64 (s), one per frame
+//   <root>/<object>/trial_<K>/sensor.yaml           optional: which sensor touched it (name, layout, pad);
+//                                                   absent = the primary sensor, paxini_gripper
 //
 // The reader pairs each video frame with one tactile sample by timestamp (SyncRule) and yields
 // tri-modal samples (image, forces, text); the tactile image is made from the forces by the tactile
-// pipeline. Splits are made of whole objects or whole trials, never of frames.
+// pipeline (vtla/objtac/sensors.hpp renders it through the trial's sensor layout). Splits are made
+// of whole objects or whole trials, never of frames.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -50,6 +53,9 @@ struct VTLA_API ObjTacTrial {
   ByteArray video;                       // [M, H, W, 3] RGB
   std::vector<double> video_timestamps;  // [M] seconds, strictly increasing
   double video_fps = 30.0;               // container frame rate written to the mp4
+  // The sensor that touched it (an objtac_sensors() name): written as trial_<K>/sensor.yaml and
+  // its taxel count checked against the sensor's pad. "" writes no record (read as the primary).
+  std::string sensor;
 };
 
 // Creates <root>/<objtac_slug(meta.name)>/meta.yaml and returns the object folder.
@@ -62,6 +68,14 @@ VTLA_API TactileStream read_objtac_tactile(const std::string& trial_dir);
 VTLA_API std::vector<double> read_objtac_video_timestamps(const std::string& trial_dir);
 // Decodes video.mp4 to RGB [M, H, W, 3]; an Error when the frame count differs from the timestamps'.
 VTLA_API ByteArray read_objtac_video(const std::string& trial_dir);
+
+// The sensor of a trial without a sensor.yaml: every ObjTac folder written before trials recorded
+// their sensor was touched by it. "paxini_gripper".
+VTLA_API const std::string& objtac_primary_sensor();
+// The sensor name recorded in <trial_dir>/sensor.yaml, or objtac_primary_sensor() when there is
+// none. An unknown sensor, a missing or unknown key, or a layout/pad that is not the sensor's is an
+// Error at "<trial_dir>/sensor.yaml:<line>:<col>".
+VTLA_API std::string read_objtac_trial_sensor(const std::string& trial_dir);
 
 // How a video frame at time v is paired with a tactile sample (timestamps in seconds):
 //   Nearest:        argmin |t_i - v|, ties to the earlier sample;
@@ -80,6 +94,7 @@ struct VTLA_API ObjTacObject {
   std::string dir;                  // the object folder
   ObjectMeta meta;
   std::vector<std::string> trials;  // trial folder names, numeric order (trial_0, trial_1, ...)
+  std::vector<std::string> trial_sensors;  // parallel to trials: the sensor that touched each
 };
 
 // One synchronised frame.
@@ -93,6 +108,7 @@ struct VTLA_API ObjTacSample {
   ByteArray image;          // [H, W, 3] RGB
   FloatArray forces;        // [n_taxels, 3]
   std::string text;         // objtac_text(meta)
+  std::string sensor;       // the trial's sensor (objtac_tactile_image renders forces through its layout)
 };
 
 // A trial, named by object and trial index: the unit of splitting.
@@ -113,13 +129,20 @@ struct VTLA_API ObjTacSplit {
 class VTLA_API ObjTacDataset {
  public:
   // Scans <root>: every sub-folder with a meta.yaml is an object (sorted by folder name); its
-  // trial_<K> folders are its trials. meta.yaml errors propagate with file:line.
+  // trial_<K> folders are its trials, each with its sensor (read_objtac_trial_sensor). meta.yaml and
+  // sensor.yaml errors propagate with file:line.
   explicit ObjTacDataset(std::string root, SyncOptions sync = {});
 
   const std::string& root() const noexcept { return root_; }
   const std::vector<ObjTacObject>& objects() const noexcept { return objects_; }
   std::string trial_dir(size_t object, size_t trial) const;
   std::vector<TrialRef> all_trials() const;
+  // The sensors present, sorted and distinct (a folder without sensor records: {"paxini_gripper"};
+  // an empty folder: {}).
+  std::vector<std::string> sensors() const;
+  const std::string& trial_sensor(const TrialRef& ref) const;
+  // The trials touched by `sensor`, sorted (empty when none).
+  std::vector<TrialRef> trials_of(const std::string& sensor) const;
 
   // Reads one trial and returns its synchronised samples (frames without a tactile partner within
   // tolerance are dropped; `dropped`, when given, receives their count).

@@ -29,6 +29,10 @@ struct VTLA_API ProbeOptions {
   int repeats = 5;      // splits with seeds seed, seed+1, ...; accuracies are averaged
   double l2 = 1e-3;     // weight decay
   int iterations = 2000;  // full-batch gradient descent on standardised features
+  // Only the trials this sensor touched take part ("" = objtac_primary_sensor(), paxini_gripper):
+  // the features pool one pad's taxels, and pads of other geometries (54 vs 35 taxels) would mix
+  // two feature distributions in one probe. The split is still made over all trials.
+  std::string sensor;
 };
 
 struct VTLA_API ProbeTask {
@@ -42,14 +46,16 @@ struct VTLA_API ProbeTask {
 };
 
 struct VTLA_API ProbeReport {
-  size_t objects = 0, trials = 0, touches = 0;
+  std::string sensor;                 // the sensor probed
+  size_t other_sensor_trials = 0;     // trials of other sensors, left out
+  size_t objects = 0, trials = 0, touches = 0;  // trials: the probed sensor's
   double train_touches = 0, test_touches = 0, train_trials = 0, test_trials = 0;  // means over repeats
   std::vector<ProbeTask> tasks;
 };
 
-// Reads every trial's tactile stream (not the video), extracts touches and runs the probe for
-// material (softmax), roughness and hardness (each a logistic unit). Error when a split leaves a
-// side without touches.
+// Reads the tactile stream (not the video) of every trial of options.sensor, extracts touches and
+// runs the probe for material (softmax), roughness and hardness (each a logistic unit). Error when
+// the folder has no trials of that sensor or a split leaves a side without touches.
 VTLA_API ProbeReport run_objtac_probe(const ObjTacDataset& data, const ProbeOptions& options = {});
 
 }  // namespace vtla

@@ -87,7 +87,7 @@ class VTLA_API Composition {
 };
 
 // Presets: a top-level `presets:` map of named blocks (scale files define them); any map under
-// `policy` or `train` with `preset: <name>` is the named block deep-merged under its own keys
+// `policy`, `train` or `pretrain` with `preset: <name>` is the named block deep-merged under its own keys
 // (presets may use presets). Returns the config without `presets`. Unknown names are Errors at the key's
 // file:line listing the known ones.
 VTLA_API ConfigNode expand_presets(const ConfigNode& config);

@@ -3,13 +3,15 @@
 // objects. Each object is a static MuJoCo body whose contact parameters follow its labels —
 // friction from the material, contact stiffness (solref/solimp) from the hardness, a field of
 // small surface bumps from the roughness — and whose colour/texture follows the material with
-// jitter. A fingertip carrying one Paxini-style taxel pad, driven by three slide joints under an
+// jitter. A fingertip carrying one Paxini-style taxel pad (the gripper's, or the hand's fingertip pad
+// for a second sensor touching the same objects), driven by three slide joints under an
 // impedance/force controller, presses, holds and slides on the object's top in cycles; the pad's
 // forces (through the sensor model: 0.1 N quantisation) are sampled at 60 Hz and a camera renders
 // 30 FPS. Built with VTLA_WITH_SIM (MuJoCo, EGL).
 //
 //   auto objects = synth::load_object_table("configs/datasets/objtac_objects.yaml");
 //   synth::TouchOptions opt;  opt.scale = 0.02;  opt.seed = 7;
+//   opt.sensors = {"paxini_gripper", "paxini_hand"};               // two sensors touch each object
 //   synth::generate_objtac("out/objtac", objects, opt);           // the ObjTac folder format
 #include <cstdint>
 #include <functional>
@@ -56,6 +58,11 @@ struct VTLA_API TouchOptions {
   std::string layout;        // sensor layout; "" = configs/sensors/paxini_gripper.yaml of the source tree
   std::string pad = "left_pad";  // which pad of the layout the fingertip carries
   int min_trials = 2, max_trials = 5;
+  // generate_objtac only: the ObjTac sensors (vtla/objtac/sensors.hpp) that touch every object, each
+  // with its own 2-5 trials (own plans and seeds) recording the sensor in sensor.yaml; the fingertip
+  // carries the sensor's pad (layout and pad above are then not used). Empty: one fingertip with
+  // layout/pad above and no sensor record (read as paxini_gripper), the format before sensors.
+  std::vector<std::string> sensors;
 };
 
 // One press-hold-slide-lift cycle: where the fingertip lands (x0, y0 on the object's top, m), how
@@ -111,13 +118,22 @@ struct VTLA_API GenerateProgress {
   size_t trials_done = 0, trials_total = 0;
   std::string current;  // the object being touched
 };
+struct VTLA_API GenerateSensorReport {
+  std::string sensor;  // "" when options.sensors is empty (no record)
+  size_t trials = 0;
+  int64_t tactile_samples = 0, frames = 0;
+};
 struct VTLA_API GenerateReport {
   size_t objects = 0, trials = 0;
   int64_t tactile_samples = 0, frames = 0, steps = 0;
   double sim_seconds = 0.0;
+  std::vector<GenerateSensorReport> sensors;  // one per sensor, in objtac_sensors() order
 };
-// Writes every object (meta.yaml) and its 2-5 trials under `out` through the ObjTac writers.
-// Deterministic for a given options.seed. `progress` is called after each trial.
+// Writes every object (meta.yaml) and its 2-5 trials per sensor under `out` through the ObjTac
+// writers: trial_0.. for the first sensor of objtac_sensors() order, the next sensor's after them.
+// The primary sensor's trials use the seeds of a single-sensor run, so adding a sensor leaves them
+// byte for byte as they were. Deterministic for a given options.seed. `progress` is called after
+// each trial.
 VTLA_API GenerateReport generate_objtac(const std::string& out, const std::vector<ObjectSpec>& objects,
                                         const TouchOptions& options,
                                         const std::function<void(const GenerateProgress&)>& progress = {});

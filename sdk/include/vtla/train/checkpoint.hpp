@@ -9,8 +9,10 @@
 // leaves either the whole checkpoint or none; pruned folders are renamed away before removal; `last`
 // is a symlink to the newest, replaced atomically; only the newest `keep` are kept.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <torch/optim/optimizer.h>
 
@@ -19,6 +21,16 @@
 #include "vtla/train/ema.hpp"
 
 namespace vtla::train {
+
+// The atomic step-directory protocol every checkpoint writer shares (this one and the
+// representation-learning stages): `fill(tmp)` writes the files into an empty temp directory
+// beside RUN_DIR/checkpoints/<step>, which is renamed into place; `last` is re-pointed; the newest
+// `keep` step directories are kept. Returns the step directory.
+VTLA_API std::string write_step_dir(const std::string& run_dir, int64_t step,
+                                    const std::function<void(const std::string&)>& fill, int64_t keep);
+// The highest step directory of a run holding every one of `required_files`, or nullopt.
+VTLA_API std::optional<std::string> latest_step_dir(const std::string& run_dir,
+                                                    const std::vector<std::string>& required_files);
 
 // Writes checkpoint `step` of `policy` (its raw weights stay in place; `ema` may be null).
 VTLA_API std::string write_checkpoint(const std::string& run_dir, int64_t step, Policy& policy, const Ema* ema,

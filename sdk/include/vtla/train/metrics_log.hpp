@@ -17,12 +17,15 @@ struct VTLA_API MetricsRow {
   double loss = 0, val_loss = -1;  // val_loss < 0: not measured
   double lr = 0, grad_norm = 0, samples_per_s = 0, data_wait_fraction = 0;
   double eval_success_rate = -1;   // < 0: not evaluated
+  std::vector<double> extra;       // the log's extra columns, in order; NaN (or absent): not measured
 };
 
 class VTLA_API MetricsLog {
  public:
   // Reads an existing file (a resume) keeping its rows up to `keep_through_step`; -1 starts empty.
-  MetricsLog(std::string csv_path, int64_t keep_through_step);
+  // `extra_columns` follow the fixed ones (the representation-learning stages log their loss
+  // terms and retrieval accuracies there).
+  MetricsLog(std::string csv_path, int64_t keep_through_step, std::vector<std::string> extra_columns = {});
   void append(const MetricsRow& row);
   const std::vector<MetricsRow>& rows() const noexcept { return rows_; }
   // Training and validation loss against the step, log-scaled, as a PNG (atomically).
@@ -30,7 +33,9 @@ class VTLA_API MetricsLog {
 
  private:
   void write() const;
+  std::string header() const;
   std::string path_;
+  std::vector<std::string> extra_columns_;
   std::vector<MetricsRow> rows_;
 };
 

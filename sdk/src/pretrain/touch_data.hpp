@@ -1,0 +1,37 @@
+#pragma once
+// ObjTac frames for the tactile stages, held in memory: tactile images rendered through each
+// trial's sensor layout (vtla/objtac/sensors.hpp), optionally the synchronised video frame resized
+// for the vision tower, and the object/sensor/text of each. Only frames in contact are kept (total
+// normal force above 0.2 N, the touch threshold of the ObjTac probe): a frame of the fingertip in
+// the air says nothing about the object. Internal to libvtla.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <torch/types.h>
+
+#include "vtla/objtac/format.hpp"
+
+namespace vtla::pretrain {
+
+struct TouchSet {
+  torch::Tensor tactile;             // uint8 [N,S,S,3]
+  torch::Tensor video;               // uint8 [N,V,V,3], or undefined without video
+  std::vector<int64_t> object;       // ObjTacDataset object index per frame
+  std::vector<std::string> sensor;   // the trial's sensor per frame
+  int64_t size() const { return static_cast<int64_t>(object.size()); }
+};
+
+struct TouchSetOptions {
+  int tactile_size = 32;
+  int video_size = 0;        // > 0: synchronised video frames (decodes the videos); 0: tactile streams only
+  int64_t stride = 2;        // every stride-th tactile sample (60 Hz streams) when there is no video
+  double contact_n = 0.2;    // minimum total normal force of a kept frame
+};
+
+// `progress(done, total)` after each trial.
+TouchSet load_touch_set(const ObjTacDataset& data, const std::vector<TrialRef>& trials, const TouchSetOptions& options,
+                        const std::function<void(size_t, size_t)>& progress = {});
+
+}  // namespace vtla::pretrain

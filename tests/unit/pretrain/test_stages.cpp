@@ -1,0 +1,141 @@
+// The representation-learning stages end to end on tiny generated data: a rendered
+// vision-language corpus and a two-sensor synthetic ObjTac. SigLIP and CLIP towers that the
+// variants' init sources load (through the PI-resize at the tactile blocks' patch size), exact
+// resume, the tactile MAE (from the CLIP tower), alignment, every variant composing from the
+// produced weights, and the bad inputs the stages name.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <torch/torch.h>
+
+#include "build_registry.hpp"
+#include "error_of.hpp"
+#include "vtla/core/tensor_io.hpp"
+#include "vtla/policy/policy.hpp"
+#include "vtla/pretrain/alignment.hpp"
+#include "vtla/pretrain/tactile_mae.hpp"
+#include "vtla/pretrain/vision_language.hpp"
+
+namespace vtla::pretrain {
+namespace {
+
+namespace fs = std::filesystem;
+using vtla::test::error_of;
+using vtla::test::registry;
+
+std::string config(const std::string& name) { return std::string(VTLA_SOURCE_DIR) + "/configs/pretrain/" + name; }
+
+class Stages : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("vtla_stages_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    const std::string vtla = VTLA_CLI;
+    run(vtla + " datagen vl-corpus --n 40 --seed 1 --quiet --out " + (dir_ / "corpus").string());
+    run(vtla + " datagen objtac --scale 0.02 --limit 3 --seed 2 --quiet --sensors paxini_gripper,paxini_hand --out " +
+        (dir_ / "objtac2").string());
+    run(vtla + " datagen objtac --scale 0.02 --limit 2 --seed 2 --quiet --sensors paxini_gripper --out " +
+        (dir_ / "objtac1").string());
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void run(const std::string& cmd) { ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd; }
+
+  static StageOptions options(const std::string& cfg, const std::string& data, const std::string& out, int64_t steps) {
+    StageOptions o;
+    o.config = config(cfg);
+    o.data = {(dir_ / data).string()};
+    o.out = (dir_ / out).string();
+    o.steps = steps;
+    o.batch = 6;
+    o.seed = 3;
+    o.threads = 1;
+    o.overrides = {"train.log_every=1", "train.checkpoint.every=2", "train.validation.every=2",
+                   "train.schedule.warmup_steps=1", "train.schedule.decay_steps=8", "train.validation.batches=1"};
+    return o;
+  }
+  static fs::path dir_;
+};
+fs::path Stages::dir_;
+
+TEST_F(Stages, VisionTowersTrainResumeExactlyAndLoadIntoTheVariants) {
+  const VisionLanguageResult s = pretrain_vision(options("vision_siglip.yaml", "corpus", "w", 4), "siglip", registry());
+  EXPECT_TRUE(fs::exists(s.vision_file));
+  EXPECT_GT(s.retrieval.pairs, 0);
+  EXPECT_GT(s.retrieval.chance, 0);
+  EXPECT_TRUE(fs::exists(fs::path(s.run_dir) / "metrics.csv"));
+  EXPECT_TRUE(fs::exists(fs::path(s.run_dir) / "loss.png"));
+  const VisionLanguageResult c = pretrain_vision(options("vision_clip.yaml", "corpus", "w", 4), "clip", registry());
+  EXPECT_TRUE(fs::exists(c.text_file));
+  EXPECT_EQ(load_tensors(c.text_file).count("logit_scale"), 1u);
+
+  // 2 steps, then --resume to 4: the same tower as 4 uninterrupted steps (one thread).
+  StageOptions half = options("vision_clip.yaml", "corpus", "resumed", 2);
+  pretrain_vision(half, "clip", registry());
+  half.steps = 4;
+  half.resume = true;
+  const VisionLanguageResult r = pretrain_vision(half, "clip", registry());
+  EXPECT_EQ(r.first_step, 2);
+  const TensorMap a = load_tensors(c.vision_file), b = load_tensors(r.vision_file);
+  for (const auto& [k, v] : a) EXPECT_TRUE(torch::equal(v, b.at(k))) << k;
+
+  // A different config on --resume is refused, naming the key.
+  half.overrides.push_back("train.schedule.peak_lr=0.5");
+  const std::string e = error_of([&] { pretrain_vision(half, "clip", registry()); });
+  EXPECT_NE(e.find("train.schedule.peak_lr"), std::string::npos) << e;
+
+  // pretrained-siglip (cameras 64/16 and tactile 32/8) and pretrained-clip (tactile 32/8) load.
+  PolicyOptions po;
+  po.weights_dir = (dir_ / "w").string();
+  EXPECT_NO_THROW(Policy::from_config(std::string(VTLA_SOURCE_DIR) + "/configs/variants/vtla_pre_pre.yaml", registry(), po));
+}
+
+TEST_F(Stages, TactileMaeThenAlignmentProduceTheTactileTowers) {
+  StageOptions v = options("vision_clip.yaml", "corpus", "t", 2);
+  pretrain_vision(v, "clip", registry());
+  StageOptions m = options("tactile_mae.yaml", "objtac2", "t", 4);
+  m.overrides.push_back("train.validation.fraction=0.34");  // 1 of the 3 objects held out
+  m.init = (dir_ / "t" / "clip_vision.safetensors").string();  // AnyTouch starts from CLIP
+  const TactileMaeResult mae = pretrain_tactile_mae(m, registry());
+  EXPECT_TRUE(fs::exists(mae.tower_file));
+  EXPECT_TRUE(fs::exists(fs::path(mae.run_dir) / "reconstructions.png"));
+  EXPECT_GT(mae.train_frames, 0);
+  EXPECT_GT(mae.mean_patch_loss, 0);
+  EXPECT_TRUE(std::isfinite(mae.val_loss));
+
+  StageOptions al = options("align.yaml", "objtac2", "t", 4);
+  al.overrides.push_back("train.validation.fraction=0.34");  // 1 of the 3 objects held out
+  const AlignmentResult sa = align_tactile(al, registry());
+  EXPECT_TRUE(fs::exists(sa.tower_file));
+  EXPECT_EQ(sa.val_objects, 1);
+  EXPECT_DOUBLE_EQ(sa.touch_to_text_chance, 1.0);
+  EXPECT_EQ(load_tensors(sa.tower_file).count("proj.weight"), 1u);
+
+  // Every tactile init source now exists in this weights directory (the siglip file too).
+  pretrain_vision(options("vision_siglip.yaml", "corpus", "t", 2), "siglip", registry());
+  PolicyOptions po;
+  po.weights_dir = (dir_ / "t").string();
+  ::setenv("VTLA_WEIGHTS_FALLBACK", "0", 1);
+  for (const char* v : {"omnivtla", "vtla_sa", "vtla_pre_tac", "vtla_pre"})
+    EXPECT_NO_THROW(Policy::from_config(std::string(VTLA_SOURCE_DIR) + "/configs/variants/" + v + ".yaml", registry(), po)) << v;
+  ::unsetenv("VTLA_WEIGHTS_FALLBACK");
+
+  // Cross-sensor matching needs the second sensor: a one-sensor ObjTac is refused, naming it.
+  StageOptions one = options("align.yaml", "objtac1", "t1", 2);
+  one.init = mae.tower_file;
+  const std::string e = error_of([&] { align_tactile(one, registry()); });
+  EXPECT_NE(e.find("paxini_hand"), std::string::npos) << e;
+  // A tower of another architecture is refused, naming the file and a tensor (here a text tower:
+  // a shape error on the first mismatched tensor, before the missing/unexpected list).
+  StageOptions wrong = options("align.yaml", "objtac2", "t", 2);
+  wrong.run_dir = (dir_ / "t2run").string();
+  wrong.init = (dir_ / "t" / "clip_text.safetensors").string();
+  const std::string w = error_of([&] { align_tactile(wrong, registry()); });
+  EXPECT_NE(w.find("the model expects"), std::string::npos) << w;
+  EXPECT_NE(w.find("clip_text.safetensors"), std::string::npos) << w;
+}
+
+}  // namespace
+}  // namespace vtla::pretrain
