@@ -62,8 +62,10 @@ void add_common(CLI::App* c, StageArgs& a, const std::string& data_help) {
 }
 
 void print_retrieval(const pretrain::RetrievalScore& r) {
-  std::printf("zero-shot retrieval on %lld held-out images: image->text top-1 %.1f%%, text->image top-1 %.1f%% (chance %.2f%%)\n",
-              static_cast<long long>(r.pairs), 100 * r.image_to_text, 100 * r.text_to_image, 100 * r.chance);
+  std::printf("zero-shot retrieval on %lld held-out images: image->text top-1 %.2f%%, text->image top-1 %.2f%% (chance %.2f%%); "
+              "image->text top-5 %.2f%% (chance %.2f%%); top-1 among 100 %.1f%% (chance %.1f%%)\n",
+              static_cast<long long>(r.pairs), 100 * r.image_to_text, 100 * r.text_to_image, 100 * r.chance,
+              100 * r.image_to_text_top5, 100 * r.chance_top5, 100 * r.image_to_text_100, 100 * r.chance_100);
 }
 
 }  // namespace

@@ -206,8 +206,9 @@ presets:
     pooling: last
     activation: gelu_tanh
     projection: 64
-  vl_text_clip:       # CLIP text tower: causal, pooled at end-of-text
+  vl_text_clip:       # CLIP text tower: causal, pooled at end-of-text; long enough for ObjTac's texts
     preset: vl_text_siglip
+    max_length: 96    # (description + labels; `vtla align` embeds them with this tower)
     causal: true
     pooling: eot
     activation: quick_gelu
@@ -217,32 +218,32 @@ presets:
     pooling: tokens
     projection: 0
   mae_decoder: {width: 32, depth: 1, heads: 2}   # MAE's decoder, scaled down (ViT-B: 512 wide, 8 deep)
-  # Step counts: what fits a few minutes per stage on this machine's 2 cores (scripts/pretrain runs
-  # all four stages and the probes in about 20 minutes); the results pages report what they reach.
+  # Step counts: what fits minutes per stage on this machine's 2 cores (scripts/pretrain runs all
+  # four stages and the probes in under half an hour); the results pages report what they reach.
   pretrain_vl:        # open_clip-style: AdamW (0.9, 0.98), eps 1e-6, wd 0.1 (not on 1-D / temperatures)
-    steps: 600
+    steps: 2000
     batch: 128
     optimizer: {type: adamw, betas: [0.9, 0.98], eps: 1.0e-6, weight_decay: 0.1}
-    schedule: {type: cosine, peak_lr: 1.0e-3, warmup_steps: 60, decay_steps: 600, final_lr: 1.0e-5}
+    schedule: {type: cosine, peak_lr: 1.0e-3, warmup_steps: 100, decay_steps: 2000, final_lr: 1.0e-5}
     clip_grad_norm: 1.0
-    validation: {fraction: 0.1, every: 150, batches: 4}
-    checkpoint: {every: 150, keep: 2}
+    validation: {fraction: 0.1, every: 500, batches: 4}
+    checkpoint: {every: 500, keep: 2}
     log_every: 25
   pretrain_mae:       # MAE: AdamW (0.9, 0.95), wd 0.05; lr 1.5e-4 x batch/256 at ViT-B, 1e-3 here (tiny, from scratch)
-    steps: 1000
+    steps: 4000
     batch: 128
     optimizer: {type: adamw, betas: [0.9, 0.95], eps: 1.0e-8, weight_decay: 0.05}
-    schedule: {type: cosine, peak_lr: 1.0e-3, warmup_steps: 50, decay_steps: 1000, final_lr: 1.0e-5}
+    schedule: {type: cosine, peak_lr: 1.0e-3, warmup_steps: 100, decay_steps: 4000, final_lr: 1.0e-5}
     clip_grad_norm: 0.0
-    validation: {fraction: 0.15, every: 250, batches: 4}
-    checkpoint: {every: 250, keep: 2}
+    validation: {fraction: 0.15, every: 500, batches: 4}
+    checkpoint: {every: 1000, keep: 2}
     log_every: 25
   align_recipe:       # AnyTouch stage 2: AdamW (0.9, 0.99), wd 0.1, lr 2e-4, no clipping, cosine
-    steps: 600
+    steps: 3000
     batch: 48
     optimizer: {type: adamw, betas: [0.9, 0.99], eps: 1.0e-8, weight_decay: 0.1}
-    schedule: {type: cosine, peak_lr: 2.0e-4, warmup_steps: 30, decay_steps: 600, final_lr: 2.0e-6}
+    schedule: {type: cosine, peak_lr: 2.0e-4, warmup_steps: 100, decay_steps: 3000, final_lr: 2.0e-6}
     clip_grad_norm: 0.0
-    validation: {fraction: 0.15, every: 100, batches: 1}
-    checkpoint: {every: 150, keep: 2}
+    validation: {fraction: 0.15, every: 500, batches: 1}
+    checkpoint: {every: 1000, keep: 2}
     log_every: 25

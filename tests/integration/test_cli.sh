@@ -70,6 +70,12 @@ expect_ok act.out "commands/tool_pose +F64 +\[1, 10, 4, 4\]" -- "$vtla" weights 
 expect_ok act.out.ik "commands/ik_converged +BOOL +\[1, 10\]" -- "$vtla" weights inspect "$tmp/chunk1.safetensors"
 expect_error act.noinit "needs .*siglip_vision.safetensors.*vtla pretrain.*--random-init" -- env VTLA_WEIGHTS_DIR="$tmp/none" VTLA_WEIGHTS_FALLBACK=0 \
   "$vtla" act configs/variants/omnivtla.yaml --obs "$tmp/obs.safetensors" --out "$tmp/x.safetensors"
+# Without --random-init every variant starts from its paper initialisation: on a fresh clone the
+# weights search ends at the committed tiny encoders (models/encoders/).
+for v in omnivtla vtla_pre_pre vtla_pre_tac vtla_sa vtla_pre; do
+  expect_ok "act.init.$v" "actions \[1, 10, 10\]" -- env VTLA_WEIGHTS_DIR="$tmp/none" \
+    "$vtla" act "configs/variants/$v.yaml" --obs "$tmp/obs.safetensors" --out "$tmp/init_$v.safetensors"
+done
 "$vtla" act configs/variants/vla_pi0.yaml --random-init --example-obs "$tmp/obs_notac.safetensors" >/dev/null 2>&1
 expect_error act.missing "missing observation 'tactile/gripper' \[108, 3\]" -- "$vtla" act configs/variants/omnivtla.yaml --random-init \
   --obs "$tmp/obs_notac.safetensors" --out "$tmp/x.safetensors"

@@ -101,11 +101,7 @@ AlignmentResult align_tactile(const StageOptions& options, PluginRegistry& regis
   torch::nn::Linear head(E, 1);
   std::shared_ptr<MaeDecoder> decoder;
   if (w_mae > 0) {
-    const ConfigNode& dec = run.block("decoder");
-    MaeDecoderConfig dc;
-    dc.encoder_width = tower.width(), dc.grid = tower.grid(), dc.patch = tower.patch();
-    dc.width = dec.at("width").as_int(), dc.depth = dec.at("depth").as_int(), dc.heads = dec.at("heads").as_int();
-    decoder = std::make_shared<MaeDecoder>(dc, stage_build(options.seed, 3));
+    decoder = std::make_shared<MaeDecoder>(tower.decoder_config(run.block("decoder")), stage_build(options.seed, 3));
     const std::string df = find_named_weights("tac_vit_mae_decoder.safetensors", options.out);
     const TensorMap d = load_tensors(df);
     torch::NoGradGuard no_grad;
@@ -120,11 +116,7 @@ AlignmentResult align_tactile(const StageOptions& options, PluginRegistry& regis
   const double p0 = run.block("universal_prob").at("start").as_float(), p1 = run.block("universal_prob").at("end").as_float();
 
   // Data: contact frames with their synchronised video frame, split by object.
-  const ObjTacSplit split = data.split(SplitBy::Object, recipe.val_fraction, 0.0, options.seed);
-  if (split.val.empty() || split.train.empty())
-    throw Error(options.data[0], "its " + std::to_string(data.objects().size()) + " objects split with validation fraction " +
-                                     std::to_string(recipe.val_fraction) + " leave no " + (split.val.empty() ? "held-out" : "training") +
-                                     " object (set train.validation.fraction)");
+  const ObjTacSplit split = split_by_object(data, recipe.val_fraction, options.seed);
   TouchSetOptions to;
   to.tactile_size = static_cast<int>(tower.image_size());
   to.video_size = static_cast<int>(run.block("vision").at("image_size").as_int());

@@ -1,6 +1,8 @@
 #include "vtla/pretrain/retrieval.hpp"
 
+#include <algorithm>
 #include <map>
+#include <tuple>
 
 #include <torch/torch.h>
 
@@ -41,6 +43,37 @@ RetrievalScore zero_shot_retrieval(const torch::Tensor& image_features, const to
   s.image_to_text = static_cast<double>(hits_it) / static_cast<double>(n);
   s.text_to_image = static_cast<double>(hits_ti) / static_cast<double>(n);
   s.chance /= static_cast<double>(n);
+  // Top-5: a hit when any of the 5 nearest captions has the image's caption text.
+  const int64_t k = std::min<int64_t>(5, n);
+  const torch::Tensor top = std::get<1>(sim.topk(k, 1));
+  int64_t hits5 = 0;
+  for (int64_t i = 0; i < n; ++i)
+    for (int64_t j = 0; j < k; ++j)
+      if (cls[top[i][j].item<int64_t>()] == cls[i]) {
+        ++hits5;
+        break;
+      }
+  s.image_to_text_top5 = static_cast<double>(hits5) / static_cast<double>(n);
+  s.chance_top5 = std::min(1.0, s.chance * static_cast<double>(k));  // at most k draws of the own class
+  // Groups of 100 consecutive pairs (the last, shorter group included).
+  double hit_sum = 0, chance_sum = 0;
+  int64_t groups = 0;
+  for (int64_t g = 0; g < n; g += 100, ++groups) {
+    const int64_t m = std::min<int64_t>(100, n - g);
+    const torch::Tensor best = sim.narrow(0, g, m).narrow(1, g, m).argmax(1);
+    std::map<int64_t, int64_t> in_group;
+    for (int64_t i = g; i < g + m; ++i) ++in_group[cls[i]];
+    int64_t hits = 0;
+    double ch = 0;
+    for (int64_t i = 0; i < m; ++i) {
+      hits += cls[g + best[i].item<int64_t>()] == cls[g + i];
+      ch += static_cast<double>(in_group[cls[g + i]]) / static_cast<double>(m);
+    }
+    hit_sum += static_cast<double>(hits) / static_cast<double>(m);
+    chance_sum += ch / static_cast<double>(m);
+  }
+  s.image_to_text_100 = hit_sum / static_cast<double>(groups);
+  s.chance_100 = chance_sum / static_cast<double>(groups);
   return s;
 }
 

@@ -62,20 +62,12 @@ TactileMaeResult pretrain_tactile_mae(const StageOptions& options, PluginRegistr
   if (run.block("objective").as_string() != "mae") throw Error(options.config, "pretrain.objective must be mae for this stage");
   TouchTower tower(registry, run.block("tactile"), stage_build(options.seed, 0), options.config);
   if (!options.init.empty()) tower.load(options.init);
-  const ConfigNode& dec = run.block("decoder");
-  MaeDecoderConfig dc;
-  dc.encoder_width = tower.width(), dc.grid = tower.grid(), dc.patch = tower.patch();
-  dc.width = dec.at("width").as_int(), dc.depth = dec.at("depth").as_int(), dc.heads = dec.at("heads").as_int();
-  auto decoder = std::make_shared<MaeDecoder>(dc, stage_build(options.seed, 1));
+  auto decoder = std::make_shared<MaeDecoder>(tower.decoder_config(run.block("decoder")), stage_build(options.seed, 1));
   const double mask_ratio = run.block("mask_ratio").as_float();
   const double p0 = run.block("universal_prob").at("start").as_float(), p1 = run.block("universal_prob").at("end").as_float();
 
   const ObjTacDataset data(options.data[0]);
-  const ObjTacSplit split = data.split(SplitBy::Object, recipe.val_fraction, 0.0, options.seed);
-  if (split.val.empty() || split.train.empty())
-    throw Error(options.data[0], "its " + std::to_string(data.objects().size()) + " objects split with validation fraction " +
-                                     std::to_string(recipe.val_fraction) + " leave no " + (split.val.empty() ? "held-out" : "training") +
-                                     " object (set train.validation.fraction)");
+  const ObjTacSplit split = split_by_object(data, recipe.val_fraction, options.seed);
   TouchSetOptions to;
   to.tactile_size = static_cast<int>(tower.image_size());
   const TouchSet train_set = load_touch_set(data, split.train, to), val_set = load_touch_set(data, split.val, to);

@@ -20,6 +20,15 @@ double total_fz(const float* forces, int64_t taxels) {
 
 }  // namespace
 
+ObjTacSplit split_by_object(const ObjTacDataset& data, double val_fraction, uint64_t seed) {
+  const ObjTacSplit split = data.split(SplitBy::Object, val_fraction, 0.0, seed);
+  if (split.val.empty() || split.train.empty())
+    throw Error(data.root(), "its " + std::to_string(data.objects().size()) + " objects split with validation fraction " +
+                                 std::to_string(val_fraction) + " leave no " + (split.val.empty() ? "held-out" : "training") +
+                                 " object (set train.validation.fraction)");
+  return split;
+}
+
 TouchSet load_touch_set(const ObjTacDataset& data, const std::vector<TrialRef>& trials, const TouchSetOptions& o,
                         const std::function<void(size_t, size_t)>& progress) {
   const int64_t S = o.tactile_size, V = o.video_size;

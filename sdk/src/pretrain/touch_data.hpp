@@ -30,6 +30,9 @@ struct TouchSetOptions {
   double contact_n = 0.2;    // minimum total normal force of a kept frame
 };
 
+// The object split of the tactile stages: Error naming the folder when a side has no object.
+ObjTacSplit split_by_object(const ObjTacDataset& data, double val_fraction, uint64_t seed);
+
 // `progress(done, total)` after each trial.
 TouchSet load_touch_set(const ObjTacDataset& data, const std::vector<TrialRef>& trials, const TouchSetOptions& options,
                         const std::function<void(size_t, size_t)>& progress = {});

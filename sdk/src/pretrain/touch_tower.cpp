@@ -28,6 +28,13 @@ TouchTower::TouchTower(PluginRegistry& registry, const ConfigNode& block, const 
   if (checked.at("flavour").as_string() == "tac") sensors_ = checked.at("sensors").as_string_list();
 }
 
+MaeDecoderConfig TouchTower::decoder_config(const ConfigNode& decoder) const {
+  MaeDecoderConfig c;
+  c.encoder_width = width_, c.grid = grid(), c.patch = patch_;
+  c.width = decoder.at("width").as_int(), c.depth = decoder.at("depth").as_int(), c.heads = decoder.at("heads").as_int();
+  return c;
+}
+
 void TouchTower::load(const std::string& file) { load_pretrained_encoder(*encoder_, load_tensors(file), file); }
 
 torch::Tensor TouchTower::encode(const torch::Tensor& images, const torch::Tensor& keep, const torch::Tensor& rows) const {

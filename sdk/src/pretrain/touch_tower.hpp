@@ -12,6 +12,7 @@
 #include "vtla/core/build_options.hpp"
 #include "vtla/core/config.hpp"
 #include "vtla/core/encoder.hpp"
+#include "vtla/pretrain/mae.hpp"
 
 namespace vtla {
 class PluginRegistry;
@@ -32,6 +33,8 @@ class TouchTower {
   int64_t patch() const { return patch_; }
   int64_t grid() const { return image_size_ / patch_; }
   int64_t patches() const { return grid() * grid(); }
+  // The MAE decoder for this tower: `pretrain.decoder`'s width, depth and heads.
+  MaeDecoderConfig decoder_config(const ConfigNode& decoder) const;
   // images float [B,3,S,S] in [-1,1]; keep [B,K] or undefined (all patches); rows [B] or undefined.
   torch::Tensor encode(const torch::Tensor& images, const torch::Tensor& keep, const torch::Tensor& rows) const;
   // Each frame's sensor row (1 + its index in the block's `sensors`, 0 = universal for a sensor

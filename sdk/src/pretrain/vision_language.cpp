@@ -145,7 +145,10 @@ VisionLanguageResult pretrain_vision(const StageOptions& options, const std::str
       {"steps", std::to_string(result.steps)}, {"corpus", fs::path(options.data[0]).filename().string()},
       {"retrieval_image_to_text", std::to_string(result.retrieval.image_to_text)},
       {"retrieval_text_to_image", std::to_string(result.retrieval.text_to_image)},
-      {"retrieval_chance", std::to_string(result.retrieval.chance)}};
+      {"retrieval_chance", std::to_string(result.retrieval.chance)},
+      {"retrieval_image_to_text_top5", std::to_string(result.retrieval.image_to_text_top5)},
+      {"retrieval_image_to_text_among_100", std::to_string(result.retrieval.image_to_text_100)},
+      {"retrieval_chance_among_100", std::to_string(result.retrieval.chance_100)}};
   result.vision_file = (fs::path(options.out) / (arch + "_vision.safetensors")).string();
   result.text_file = (fs::path(options.out) / (arch + "_text.safetensors")).string();
   save_tensors(result.vision_file, run.state("vision"), meta);

@@ -99,3 +99,19 @@ TEST(StageMetrics, ExtraColumnsAreWrittenAndReadBackOnResume) {
   EXPECT_NEAR(resumed.rows()[1].extra[1], 0.2, 1e-9);
   EXPECT_THROW(vtla::train::MetricsLog(path, 2, {"other"}), vtla::Error);  // another stage's file
 }
+
+TEST(Retrieval, TopFiveAndGroupsOfAHundredCountTheOwnCaption) {
+  // 200 pairs, image i nearest to text i: every measure is 1; with the texts reversed the nearest
+  // caption is never the own one.
+  const torch::Tensor f = torch::eye(200);
+  std::vector<std::string> caps;
+  for (int i = 0; i < 200; ++i) caps.push_back("caption " + std::to_string(i));
+  const RetrievalScore s = zero_shot_retrieval(f, f, caps);
+  EXPECT_DOUBLE_EQ(s.image_to_text_top5, 1.0);
+  EXPECT_DOUBLE_EQ(s.image_to_text_100, 1.0);
+  EXPECT_DOUBLE_EQ(s.chance_100, 0.01);
+  EXPECT_NEAR(s.chance_top5, 5.0 / 200, 1e-12);
+  const RetrievalScore r = zero_shot_retrieval(f, f.flip({0}), caps);
+  EXPECT_DOUBLE_EQ(r.image_to_text, 0.0);
+  EXPECT_LE(r.image_to_text_100, 0.01 + 1e-12);  // all-zero similarities: the first of each group wins
+}

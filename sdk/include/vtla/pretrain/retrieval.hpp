@@ -16,8 +16,12 @@ namespace vtla::pretrain {
 
 struct VTLA_API RetrievalScore {
   int64_t pairs = 0;
-  double image_to_text = 0, text_to_image = 0;  // top-1 hit rates
+  double image_to_text = 0, text_to_image = 0;  // top-1 hit rates among all pairs
   double chance = 0;
+  double image_to_text_top5 = 0, chance_top5 = 0;  // the own caption among the 5 nearest
+  // Top-1 among groups of 100 consecutive pairs (the usual small-benchmark setting; the mean over
+  // the groups), and its chance.
+  double image_to_text_100 = 0, chance_100 = 0;
 };
 
 // image_features, text_features [N, D] (row i of each is pair i; normalised here); captions[i] is
