@@ -199,7 +199,7 @@ presets:
     tokenizer: ../tokenizers/vl.model
     vocab_size: 512
     width: 64
-    max_length: 64    # corpus captions and ObjTac's texts (description + labels) fit
+    max_length: 64    # the corpus captions fit (1 of 80,062 is cut)
     depth: 2
     heads: 2
     causal: false
