@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "synth_test_util.hpp"
 #include "error_of.hpp"
 #include "vtla/objtac/probe.hpp"
 #include "vtla/synth/objtac.hpp"
@@ -110,23 +111,8 @@ TEST(ObjTacSynth, TouchProcessPressesSlidesAndIsDeterministic) {
   for (float v : a.tactile.forces.data) EXPECT_NEAR(v * 10.0, std::round(v * 10.0), 1e-3);
 }
 
-bool egl_available() {
-  try {
-    sim::Scene s = sim::Scene::from_xml("<mujoco><worldbody><geom type=\"sphere\" size=\"0.1\"/></worldbody></mujoco>", "egl_probe.xml");
-    sim::Renderer r(s, 8, 8);
-    return true;
-  } catch (const sim::EglError& e) {
-    if (e.unavailable()) return false;
-    throw;
-  }
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using vtla::test::egl_available;
+using vtla::test::slurp;
 
 TEST(ObjTacSynth, DatagenCliWritesAReadableObjTac) {
   if (!egl_available()) GTEST_SKIP() << "no EGL on this machine: datagen needs it for the video";

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "synth_test_util.hpp"
 #include "error_of.hpp"
 #include "vtla/objtac/probe.hpp"
 #include "vtla/objtac/sensors.hpp"
@@ -25,23 +26,8 @@ namespace fs = std::filesystem;
 const std::string kVtla = std::string(VTLA_BINARY_DIR) + "/bin/vtla";
 const fs::path kRoot = fs::path(VTLA_BINARY_DIR) / "objtac_sensors_test";
 
-bool egl_available() {
-  try {
-    sim::Scene s = sim::Scene::from_xml("<mujoco><worldbody><geom type=\"sphere\" size=\"0.1\"/></worldbody></mujoco>", "egl_probe.xml");
-    sim::Renderer r(s, 8, 8);
-    return true;
-  } catch (const sim::EglError& e) {
-    if (e.unavailable()) return false;
-    throw;
-  }
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using vtla::test::egl_available;
+using vtla::test::slurp;
 
 // Runs a command line; returns its exit status and its stdout + stderr.
 std::pair<int, std::string> run(const std::string& cmd) {
