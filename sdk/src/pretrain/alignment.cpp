@@ -47,6 +47,11 @@ struct FrameIndex {
 
 int64_t pick(const std::vector<int64_t>& v, std::mt19937_64& rng) { return v[rng() % v.size()]; }
 
+// Rows scaled to unit length.
+torch::Tensor unit_rows(const torch::Tensor& x) {
+  return torch::nn::functional::normalize(x, torch::nn::functional::NormalizeFuncOptions().dim(1));
+}
+
 // A frozen encoder's pooled features of `obs`, [B, E].
 torch::Tensor features(Encoder& e, const Observation& obs) { return e.encode(obs).x.flatten(1); }
 
@@ -204,13 +209,12 @@ AlignmentResult align_tactile(const StageOptions& options, PluginRegistry& regis
                  .item<double>();
     // Touch -> text over the held-out objects' texts, every held-out frame.
     const torch::Tensor val_objects = torch::tensor(val_ix.objects, torch::kLong);
-    const torch::Tensor texts = torch::nn::functional::normalize(text_feat.index_select(0, val_objects),
-                                                                 torch::nn::functional::NormalizeFuncOptions().dim(1));
+    const torch::Tensor texts = unit_rows(text_feat.index_select(0, val_objects));
     int64_t hits = 0;
     for (int64_t s = 0; s < val_set.size(); s += 256) {
       std::vector<int64_t> b(static_cast<size_t>(std::min<int64_t>(256, val_set.size() - s)));
       std::iota(b.begin(), b.end(), s);
-      const torch::Tensor t = torch::nn::functional::normalize(touch(val_set, b, 0, 0), torch::nn::functional::NormalizeFuncOptions().dim(1));
+      const torch::Tensor t = unit_rows(touch(val_set, b, 0, 0));
       const torch::Tensor best = val_objects.index_select(0, torch::matmul(t, texts.t()).argmax(1));
       for (size_t k = 0; k < b.size(); ++k) hits += best[static_cast<int64_t>(k)].item<int64_t>() == val_set.object[b[k]];
     }
@@ -219,8 +223,7 @@ AlignmentResult align_tactile(const StageOptions& options, PluginRegistry& regis
     if (cross) {
       auto [a, c, l] = cross_pairs(val_ix, 256, rng);
       if (!a.empty()) {
-        const torch::Tensor ta = torch::nn::functional::normalize(touch(val_set, a, 0, 0), torch::nn::functional::NormalizeFuncOptions().dim(1));
-        const torch::Tensor tc = torch::nn::functional::normalize(touch(val_set, c, 0, 0), torch::nn::functional::NormalizeFuncOptions().dim(1));
+        const torch::Tensor ta = unit_rows(touch(val_set, a, 0, 0)), tc = unit_rows(touch(val_set, c, 0, 0));
         const torch::Tensor predicted = head->forward(ta * tc).squeeze(1) > 0;
         *cross_acc = (predicted == (torch::tensor(l) > 0.5)).to(torch::kFloat).mean().item<double>();
       }

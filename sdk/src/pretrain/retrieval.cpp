@@ -25,7 +25,8 @@ RetrievalScore zero_shot_retrieval(const torch::Tensor& image_features, const to
   const torch::Tensor b = torch::nn::functional::normalize(text_features.to(torch::kFloat64),
                                                            torch::nn::functional::NormalizeFuncOptions().dim(1));
   const torch::Tensor sim = torch::matmul(a, b.t());  // [images, texts]
-  const torch::Tensor i2t = sim.argmax(1), t2i = sim.argmax(0);
+  const torch::Tensor i2t_t = sim.argmax(1), t2i_t = sim.argmax(0);
+  const auto i2t = i2t_t.accessor<int64_t, 1>(), t2i = t2i_t.accessor<int64_t, 1>();
   // Caption classes: pairs with the same text are interchangeable.
   std::map<std::string, int64_t> ids;
   std::vector<int64_t> cls(n);
@@ -36,8 +37,8 @@ RetrievalScore zero_shot_retrieval(const torch::Tensor& image_features, const to
   s.pairs = n;
   int64_t hits_it = 0, hits_ti = 0;
   for (int64_t i = 0; i < n; ++i) {
-    hits_it += cls[i2t[i].item<int64_t>()] == cls[i];
-    hits_ti += cls[t2i[i].item<int64_t>()] == cls[i];
+    hits_it += cls[i2t[i]] == cls[i];
+    hits_ti += cls[t2i[i]] == cls[i];
     s.chance += static_cast<double>(count[cls[i]]) / static_cast<double>(n);
   }
   s.image_to_text = static_cast<double>(hits_it) / static_cast<double>(n);
@@ -45,11 +46,12 @@ RetrievalScore zero_shot_retrieval(const torch::Tensor& image_features, const to
   s.chance /= static_cast<double>(n);
   // Top-5: a hit when any of the 5 nearest captions has the image's caption text.
   const int64_t k = std::min<int64_t>(5, n);
-  const torch::Tensor top = std::get<1>(sim.topk(k, 1));
+  const torch::Tensor top_t = std::get<1>(sim.topk(k, 1));
+  const auto top = top_t.accessor<int64_t, 2>();
   int64_t hits5 = 0;
   for (int64_t i = 0; i < n; ++i)
     for (int64_t j = 0; j < k; ++j)
-      if (cls[top[i][j].item<int64_t>()] == cls[i]) {
+      if (cls[top[i][j]] == cls[i]) {
         ++hits5;
         break;
       }
@@ -60,13 +62,14 @@ RetrievalScore zero_shot_retrieval(const torch::Tensor& image_features, const to
   int64_t groups = 0;
   for (int64_t g = 0; g < n; g += 100, ++groups) {
     const int64_t m = std::min<int64_t>(100, n - g);
-    const torch::Tensor best = sim.narrow(0, g, m).narrow(1, g, m).argmax(1);
+    const torch::Tensor best_t = sim.narrow(0, g, m).narrow(1, g, m).argmax(1);
+    const auto best = best_t.accessor<int64_t, 1>();
     std::map<int64_t, int64_t> in_group;
     for (int64_t i = g; i < g + m; ++i) ++in_group[cls[i]];
     int64_t hits = 0;
     double ch = 0;
     for (int64_t i = 0; i < m; ++i) {
-      hits += cls[g + best[i].item<int64_t>()] == cls[g + i];
+      hits += cls[g + best[i]] == cls[g + i];
       ch += static_cast<double>(in_group[cls[g + i]]) / static_cast<double>(m);
     }
     hit_sum += static_cast<double>(hits) / static_cast<double>(m);
