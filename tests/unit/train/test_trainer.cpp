@@ -234,9 +234,12 @@ TEST_F(Trainer, KillNineDuringCheckpointWritesKeepsTheNewestCompleteOne) {
       if (e.path().filename().string().rfind(".tmp-", 0) == 0) return true;
     return false;
   };
+  // At least 10 kills must land inside a write; on a loaded machine the write window is missed
+  // more often, so the test kills again (up to 60 times) until 10 have.
   int64_t newest = 0;
   int in_flight = 0;  // kills that left a half-written checkpoint behind
-  for (int kill = 0; kill < 20; ++kill) {
+  int kills = 0;
+  for (int kill = 0; kill < 60 && (kill < 20 || in_flight < 10); ++kill, ++kills) {
     std::vector<std::string> a = args;
     if (kill > 0) a.push_back("--resume");
     const pid_t pid = spawn_train(a);
@@ -265,7 +268,7 @@ TEST_F(Trainer, KillNineDuringCheckpointWritesKeepsTheNewestCompleteOne) {
     EXPECT_TRUE(p.norm_stats().has_value());
     newest = step;
   }
-  std::cout << in_flight << " of 20 kills landed inside a checkpoint write; the newest checkpoint reached step " << newest << "\n";
+  std::cout << in_flight << " of " << kills << " kills landed inside a checkpoint write; the newest checkpoint reached step " << newest << "\n";
   EXPECT_GE(in_flight, 10) << "too few kills landed inside a checkpoint write to test anything";
   // --resume picks the newest complete checkpoint and continues from it (the stale temp
   // directories of the killed writers do not block it, and are removed).
