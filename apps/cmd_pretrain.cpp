@@ -1,7 +1,9 @@
 // vtla pretrain vision | tactile-mae, and vtla align: the representation-learning stages that
 // produce the encoders the variants' `init:` sources name (docs/representations.md). Each writes
 // its weights file into --out (the weights directory) and its run (config.yaml, metrics.csv,
-// loss.png, checkpoints/) into --out/runs/<stage>; --resume continues a run.
+// loss.png, checkpoints/) into --out/runs/<stage>; --resume continues a run. `vtla pretrain
+// vision` and `tactile-mae` run data-parallel with --nproc N (local ranks) or as one rank of a
+// torchrun job (its environment), as `vtla train` does.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +16,8 @@
 #include "vtla/pretrain/alignment.hpp"
 #include "vtla/pretrain/tactile_mae.hpp"
 #include "vtla/pretrain/vision_language.hpp"
+#include "vtla/train/dist_env.hpp"
+#include "vtla/train/launcher.hpp"
 
 namespace vtla::cli {
 
@@ -24,6 +28,8 @@ namespace fs = std::filesystem;
 struct StageArgs {
   pretrain::StageOptions options;
   std::string arch = "siglip";
+  int nproc = 1;
+  double dist_timeout = 60;
   bool quiet = false;
 };
 
@@ -61,6 +67,31 @@ void add_common(CLI::App* c, StageArgs& a, const std::string& data_help) {
   c->add_flag("--quiet", a.quiet, "No progress bar");
 }
 
+void add_data_parallel(CLI::App* c, StageArgs& a) {
+  c->add_option("--nproc", a.nproc, "Data-parallel ranks to start on this machine (default 1: this process trains alone)")
+      ->check(CLI::Range(1, 256));
+  c->add_option("--dist-timeout", a.dist_timeout,
+                "Seconds a rank waits in a collective (rendezvous, gather, gradient all-reduce) before the job fails (default 60)")
+      ->check(CLI::PositiveNumber);
+}
+
+// Reads torchrun's variables; with --nproc N > 1 starts N local ranks of this command and returns
+// true once they all finished (each rank then runs the stage with its own RANK).
+bool launched_ranks(StageArgs& a, const std::string& command) {
+  a.options.distributed = train::distributed_from_environment();
+  a.options.distributed.timeout_s = a.dist_timeout;
+  if (a.nproc <= 1) return false;
+  const std::string where = command + " --nproc " + std::to_string(a.nproc);
+  if (a.options.distributed.enabled())
+    throw Error(where, "this process is already rank " + std::to_string(a.options.distributed.rank) + " of WORLD_SIZE=" +
+                           std::to_string(a.options.distributed.world) + ": start ranks either with --nproc or with torchrun's variables, not both");
+  train::LaunchOptions lo;
+  lo.nproc = a.nproc;
+  lo.where = where;
+  train::launch_local(rank_command_line(), lo);
+  return true;
+}
+
 void print_retrieval(const pretrain::RetrievalScore& r) {
   std::printf("zero-shot retrieval on %lld held-out images: image->text top-1 %.2f%%, text->image top-1 %.2f%% (chance %.2f%%); "
               "image->text top-5 %.2f%% (chance %.2f%%); top-1 among 100 %.1f%% (chance %.1f%%)\n",
@@ -78,10 +109,13 @@ void add_pretrain_command(CLI::App& app) {
   auto* vc = pre->add_subcommand("vision", "SigLIP or CLIP vision + text towers on the rendered corpus -> <arch>_vision.safetensors");
   vc->add_option("--arch", v->arch, "siglip | clip")->check(CLI::IsMember({"siglip", "clip"}));
   add_common(vc, *v, "Vision-language corpus folder (vtla datagen vl-corpus)");
+  add_data_parallel(vc, *v);
   vc->callback([v] {
     v->options.config = stage_config(v->options.config, "vision_" + v->arch + ".yaml");
+    if (launched_ranks(*v, "vtla pretrain vision")) return;
     auto bar = std::make_shared<ProgressBar>("steps");
     const auto r = pretrain::pretrain_vision(v->options, v->arch, default_registry(), progress_of(*v, bar));
+    if (v->options.distributed.rank != 0) return;  // rank 0 reports for the job
     std::printf("%s: steps %lld..%lld in %.0f s, last loss %.4f; %lld of %lld captions truncated to the text tower's max_length\n",
                 r.vision_file.c_str(), static_cast<long long>(r.first_step), static_cast<long long>(r.steps), r.wall_s,
                 r.last_loss, static_cast<long long>(r.truncated_captions), static_cast<long long>(r.captions));
@@ -92,10 +126,13 @@ void add_pretrain_command(CLI::App& app) {
   auto* mc = pre->add_subcommand("tactile-mae", "Tac-ViT: a masked autoencoder on ObjTac's tactile images -> tac_vit_mae.safetensors");
   add_common(mc, *m, "ObjTac folder (vtla datagen objtac)");
   mc->add_option("--init", m->options.init, "A tower to start from (e.g. <weights>/clip_vision.safetensors, as AnyTouch starts from CLIP)");
+  add_data_parallel(mc, *m);
   mc->callback([m] {
     m->options.config = stage_config(m->options.config, "tactile_mae.yaml");
+    if (launched_ranks(*m, "vtla pretrain tactile-mae")) return;
     auto bar = std::make_shared<ProgressBar>("steps");
     const auto r = pretrain::pretrain_tactile_mae(m->options, default_registry(), progress_of(*m, bar));
+    if (m->options.distributed.rank != 0) return;  // rank 0 reports for the job
     std::printf("%s: steps %lld..%lld in %.0f s on %lld frames (%lld held out)\n", r.tower_file.c_str(),
                 static_cast<long long>(r.first_step), static_cast<long long>(r.steps), r.wall_s,
                 static_cast<long long>(r.train_frames), static_cast<long long>(r.val_frames));

@@ -62,34 +62,6 @@ double evaluate_checkpoint(const TrainArgs& a, const std::string& checkpoint, in
   return tasks::success_rate(rows);
 }
 #endif
-// This process's command line with `--nproc N` taken out, argv[0] as the executable's path: what
-// each rank runs.
-std::vector<std::string> rank_command_line() {
-  std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::vector<std::string> args;
-  for (size_t start = 0; start < all.size();) {
-    const size_t end = all.find('\0', start);
-    args.push_back(all.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  if (args.empty()) throw Error("--nproc", "cannot read this process's command line (/proc/self/cmdline)");
-  char exe[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) args[0] = std::string(exe, static_cast<size_t>(n));
-  std::vector<std::string> out{args[0]};
-  for (size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--nproc") {
-      ++i;  // and its value
-      continue;
-    }
-    if (args[i].rfind("--nproc=", 0) == 0) continue;
-    out.push_back(args[i]);
-  }
-  return out;
-}
-
 // --nproc N: the checks the config alone answers (one error, before any rank starts), then the ranks.
 void launch_ranks(const TrainArgs& a) {
   const std::string where = "vtla train --nproc " + std::to_string(a.nproc);

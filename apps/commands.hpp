@@ -57,4 +57,8 @@ Policy open_policy(const PolicyArgs& args);
 // Splits "a,b,c" at commas, dropping empty items ("a,,b" -> a, b).
 std::vector<std::string> split_list(const std::string& text);
 
+// This process's command line with `--nproc N` taken out, argv[0] as the executable's path: what
+// each rank of a local data-parallel job runs (rank_command_line.cpp).
+std::vector<std::string> rank_command_line();
+
 }  // namespace vtla::cli

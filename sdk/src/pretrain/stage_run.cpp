@@ -12,8 +12,11 @@
 #include "vtla/eval/metrics.hpp"
 #include "vtla/policy/policy.hpp"
 #include "vtla/policy/threading.hpp"
+#include "vtla/train/batch_sampler.hpp"
 #include "vtla/train/checkpoint.hpp"
+#include "vtla/train/grad_buckets.hpp"
 #include "vtla/train/optimizer.hpp"
+#include "vtla/train/process_group.hpp"
 #include "vtla/train/run_config.hpp"
 
 namespace fs = std::filesystem;
@@ -52,6 +55,8 @@ StageRun::StageRun(const StageOptions& options, std::string stage, std::vector<s
       if (const ConfigNode* t = rt->find("threads")) threads = static_cast<int>(t->as_int());
   set_threads(threads > 0 ? threads : 1);
   run_dir_ = options_.run_dir.empty() ? (fs::path(options_.out) / "runs" / stage_).string() : options_.run_dir;
+  train::BatchSampler::check_world(recipe_.batch, world());
+  if (!rank0()) progress_ = {};  // rank 0 reports for the job
 }
 
 StageRun::~StageRun() = default;
@@ -94,8 +99,10 @@ int64_t StageRun::begin() {
   record.run.set("data", data);
   record.run.set("init", scalar(options_.init.empty() ? "default" : options_.init));
   record.run.set("seed", scalar(std::to_string(options_.seed)));
-  train::prepare_run_dir(run_dir_, record, options_.resume);
-  train::write_run_record(run_dir_, record);
+  if (rank0()) {  // the other ranks read the run directory rank 0 prepared (a shared file system)
+    train::prepare_run_dir(run_dir_, record, options_.resume);
+    train::write_run_record(run_dir_, record);
+  }
 
   // AdamW: no weight decay on 1-D parameters (norms, biases, embeddings rows are 2-D and decay, as
   // open_clip), the free temperatures, and names the recipe lists.
@@ -117,7 +124,9 @@ int64_t StageRun::begin() {
   if (trainable_.empty()) throw Error("vtla " + stage_, "nothing to train (every module is frozen)");
   optimizer_ = train::make_optimizer(groups, recipe_.optimizer, recipe_.schedule.at(0));
 
-  train::remove_stale_temporaries(run_dir_);
+  if (rank0()) train::remove_stale_temporaries(run_dir_);
+  // Joining waits for every rank, so rank 0 has prepared the run directory when the others read it.
+  if (world() > 1) group_ = std::make_unique<train::ProcessGroup>(options_.distributed);
   int64_t step0 = 0;
   if (options_.resume)
     if (const auto last = train::latest_step_dir(run_dir_, kStageCheckpointFiles)) {
@@ -147,8 +156,20 @@ int64_t StageRun::begin() {
         throw Error(opt, std::string("cannot restore the optimiser state: ") + e.what_without_backtrace());
       }
     }
-  log_ = std::make_unique<train::MetricsLog>((fs::path(run_dir_) / "metrics.csv").string(), options_.resume ? step0 : -1,
-                                             extra_columns_);
+  if (group_) {
+    // Rank 0's step on every rank, then how many differ: all ranks reach one verdict.
+    const double step0_of_rank0 = group_->allreduce_sum(rank0() ? static_cast<double>(step0) : 0.0, "the resume step check");
+    const double differing = group_->allreduce_sum(step0_of_rank0 != static_cast<double>(step0) ? 1.0 : 0.0, "the resume step check");
+    if (differing > 0)
+      throw Error("vtla " + stage_, std::to_string(static_cast<int64_t>(differing)) + " rank(s) resume from another step than rank 0's " +
+                                        std::to_string(static_cast<int64_t>(step0_of_rank0)) +
+                                        ": every rank must read the same run directory (--out on a shared file system)");
+    torch::NoGradGuard no_grad;
+    group_->broadcast_from_rank0(all_tensors(), "the broadcast of rank 0's initial weights");
+  }
+  if (rank0())
+    log_ = std::make_unique<train::MetricsLog>((fs::path(run_dir_) / "metrics.csv").string(), options_.resume ? step0 : -1,
+                                               extra_columns_);
   for (auto& e : modules_) e.module->train(e.trainable);
   step_started_ = std::chrono::steady_clock::now();
   return step0;
@@ -164,6 +185,10 @@ double StageRun::step(int64_t step, const torch::Tensor& loss, const std::functi
                                       " (checkpoints up to the last one are kept; lower the learning rate?)");
   optimizer_->zero_grad();
   loss.backward();
+  if (group_) {  // every gradient becomes its mean over the ranks, before clipping sees it
+    if (!buckets_) buckets_ = std::make_unique<train::GradientBuckets>(trainable_, options_.distributed.bucket_mb);
+    buckets_->average(*group_, "the gradient all-reduce of step " + std::to_string(step));
+  }
   const double norm = train::clip_grad_norm(trainable_, recipe_.clip_grad_norm);
   if (!std::isfinite(norm))
     throw Error("vtla " + stage_, "a gradient is not finite at step " + std::to_string(step));
@@ -203,7 +228,7 @@ void StageRun::end_step(int64_t step, double loss, double grad_norm, int64_t sam
   window_s_ += seconds_since(step_started_);
   window_samples_ += samples;
   const double rate = window_s_ > 0 ? static_cast<double>(window_samples_) / window_s_ : 0;
-  if (done % recipe_.log_every == 0 || done == recipe_.steps || val_loss >= 0) {
+  if (rank0() && (done % recipe_.log_every == 0 || done == recipe_.steps || val_loss >= 0)) {
     train::MetricsRow row;
     row.step = done, row.loss = loss, row.val_loss = val_loss, row.lr = last_lr_, row.grad_norm = grad_norm;
     row.samples_per_s = rate, row.extra = extra;
@@ -211,13 +236,47 @@ void StageRun::end_step(int64_t step, double loss, double grad_norm, int64_t sam
     log_->plot((fs::path(run_dir_) / "loss.png").string());
     window_s_ = 0, window_samples_ = 0;
   }
-  if (done % recipe_.checkpoint_every == 0 || done == recipe_.steps) write_checkpoint(done);
+  if (done % recipe_.checkpoint_every == 0 || done == recipe_.steps) {
+    if (rank0()) write_checkpoint(done);
+    rank0_done("the checkpoint", step);
+  }
   if (progress_) {
     StageProgress p;
     p.step = done, p.steps = recipe_.steps, p.loss = loss, p.lr = last_lr_, p.samples_per_s = rate;
     progress_(p);
   }
   step_started_ = std::chrono::steady_clock::now();
+}
+
+std::vector<torch::Tensor> StageRun::all_tensors() {
+  std::vector<torch::Tensor> out;
+  for (auto& e : modules_) {
+    for (auto& p : e.module->named_parameters(true)) out.push_back(p.value());
+    for (auto& b : e.module->named_buffers(true)) out.push_back(b.value());
+  }
+  for (auto& [n, p] : free_params_) out.push_back(p);
+  return out;
+}
+
+std::vector<int64_t> StageRun::local(const std::vector<int64_t>& global) const {
+  if (world() == 1) return global;
+  const size_t n = global.size(), w = static_cast<size_t>(world()), r = static_cast<size_t>(rank());
+  return {global.begin() + static_cast<std::ptrdiff_t>(r * n / w), global.begin() + static_cast<std::ptrdiff_t>((r + 1) * n / w)};
+}
+
+std::vector<std::string> StageRun::local(const std::vector<std::string>& global) const {
+  if (world() == 1) return global;
+  const size_t n = global.size(), w = static_cast<size_t>(world()), r = static_cast<size_t>(rank());
+  return {global.begin() + static_cast<std::ptrdiff_t>(r * n / w), global.begin() + static_cast<std::ptrdiff_t>((r + 1) * n / w)};
+}
+
+double StageRun::mean(double local_value, int64_t step) {
+  if (!group_) return local_value;
+  return group_->allreduce_sum(local_value, "the loss all-reduce of step " + std::to_string(step)) / world();
+}
+
+void StageRun::rank0_done(const std::string& what, int64_t step) {
+  if (group_) group_->rank0_done(what + " at step " + std::to_string(step));
 }
 
 }  // namespace vtla::pretrain

@@ -86,11 +86,16 @@ TactileMaeResult pretrain_tactile_mae(const StageOptions& options, PluginRegistr
 
   std::vector<int64_t> pool(static_cast<size_t>(train_set.size()));
   std::iota(pool.begin(), pool.end(), 0);
+  // The loss on rows [from, from + n) of the batch `idx` (all of it by default): masks and sensor
+  // rows are drawn for the whole batch, so a rank's slice sees what one process would.
   auto loss_on = [&](const TouchSet& set, const std::vector<int64_t>& idx, uint64_t seed, double universal,
-                     torch::Tensor* pred_out, PatchMasking* mask_out) {
-    const torch::Tensor images = as_float(set.tactile.index_select(0, torch::tensor(idx, torch::kLong)));
-    const PatchMasking m = random_masking(images.size(0), tower.patches(), mask_ratio, seed);
-    const torch::Tensor rows = tower.sensor_rows(set, idx, universal, seed);
+                     torch::Tensor* pred_out, PatchMasking* mask_out, int64_t from = 0, int64_t n = -1) {
+    if (n < 0) n = static_cast<int64_t>(idx.size());
+    PatchMasking m = random_masking(static_cast<int64_t>(idx.size()), tower.patches(), mask_ratio, seed);
+    m.keep = m.keep.narrow(0, from, n), m.removed = m.removed.narrow(0, from, n);
+    const torch::Tensor rows = tower.sensor_rows(set, idx, universal, seed).narrow(0, from, n);
+    const std::vector<int64_t> mine(idx.begin() + from, idx.begin() + from + n);
+    const torch::Tensor images = as_float(set.tactile.index_select(0, torch::tensor(mine, torch::kLong)));
     const torch::Tensor tokens = tower.encode(images, m.keep, rows);
     const torch::Tensor pred = decoder->forward(tokens, m.keep, tokens.size(1) - m.keep.size(1));
     if (pred_out) *pred_out = pred.detach();
@@ -118,13 +123,24 @@ TactileMaeResult pretrain_tactile_mae(const StageOptions& options, PluginRegistr
     const std::vector<int64_t> idx = sample_without_replacement(pool, recipe.batch, rng);
     const double universal = p0 + (p1 - p0) * static_cast<double>(step) / static_cast<double>(std::max<int64_t>(recipe.steps - 1, 1));
     torch::manual_seed(stage_seed(options.seed, step, 1));
-    const torch::Tensor loss = loss_on(train_set, idx, stage_seed(options.seed, step, 2), universal, nullptr, nullptr);
+    // This rank's equal slice: the mean of the ranks' losses is the global batch's, and so is
+    // the average of their gradients.
+    const int64_t from = static_cast<int64_t>(run.rank()) * recipe.batch / run.world();
+    const torch::Tensor loss = loss_on(train_set, idx, stage_seed(options.seed, step, 2), universal, nullptr, nullptr, from,
+                                       recipe.batch / run.world());
     const double norm = run.step(step, loss);
     double val = -1;
-    if (run.validating(step)) result.val_loss = val = validate();
-    result.last_loss = loss.item<double>();
+    if (run.validating(step)) {
+      if (run.rank0()) result.val_loss = val = validate();
+      run.rank0_done("the validation", step);
+    }
+    result.last_loss = run.mean(loss.item<double>(), step);
     run.end_step(step, result.last_loss, norm, static_cast<int64_t>(idx.size()), val, {universal, result.mean_patch_loss});
     result.steps = step + 1;
+  }
+  if (!run.rank0()) {  // rank 0 measures and writes the files
+    result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return result;
   }
   if (result.first_step >= recipe.steps) result.val_loss = validate(), result.steps = recipe.steps;
 

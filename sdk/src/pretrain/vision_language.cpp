@@ -16,6 +16,7 @@
 #include "vtla/core/tensor_io.hpp"
 #include "vtla/data/vl_corpus.hpp"
 #include "vtla/train/contrastive.hpp"
+#include "vtla/train/process_group.hpp"
 
 namespace fs = std::filesystem;
 
@@ -119,7 +120,13 @@ VisionLanguageResult pretrain_vision(const StageOptions& options, const std::str
     std::vector<std::string> caps;
     for (int64_t i : idx) caps.push_back(corpus.captions[i][rng() % corpus.captions[i].size()]);
     torch::manual_seed(stage_seed(options.seed, step, 1));
-    auto [v, t] = features(idx, caps);
+    // This rank's slice of the global batch; with several ranks every rank gathers all features and
+    // takes the loss over the global batch (its gradients reach only its own rows).
+    auto [v, t] = features(run.local(idx), run.local(caps));
+    if (train::ProcessGroup* group = run.group()) {
+      v = train::gather_features(v, *group, "the image features of step " + std::to_string(step));
+      t = train::gather_features(t, *group, "the caption features of step " + std::to_string(step));
+    }
     const torch::Tensor loss = loss_of(v, t);
     const double norm = run.step(step, loss, [&] {
       if (arch == "clip") train::clamp_logit_scale_(scale);
@@ -127,13 +134,18 @@ VisionLanguageResult pretrain_vision(const StageOptions& options, const std::str
     double val_loss = -1;
     std::vector<double> extra = {std::nan(""), std::nan(""), scale.item<double>()};
     if (run.validating(step)) {
-      result.retrieval = evaluate(&val_loss);
-      extra[0] = result.retrieval.image_to_text, extra[1] = result.retrieval.text_to_image;
+      if (run.rank0()) {
+        result.retrieval = evaluate(&val_loss);
+        extra[0] = result.retrieval.image_to_text, extra[1] = result.retrieval.text_to_image;
+      }
+      run.rank0_done("the validation", step);
     }
     result.last_loss = loss.item<double>();
     run.end_step(step, result.last_loss, norm, recipe.batch, val_loss, extra);
     result.steps = step + 1;
   }
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (!run.rank0()) return result;  // rank 0 measures and writes the files
   if (result.first_step >= recipe.steps) {  // resumed a finished run: measure again
     double val_loss = 0;
     result.retrieval = evaluate(&val_loss);

@@ -2,11 +2,13 @@
 // vision-language corpus and a two-sensor synthetic ObjTac. SigLIP and CLIP towers that the
 // variants' init sources load (through the PI-resize at the tactile blocks' patch size), exact
 // resume, the tactile MAE (from the CLIP tower), alignment, every variant composing from the
-// produced weights, and the bad inputs the stages name.
+// produced weights, the bad inputs the stages name, and `--nproc 2` runs of the vision and MAE
+// stages that give the 1-process losses.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include <torch/torch.h>
@@ -18,6 +20,7 @@
 #include "vtla/pretrain/alignment.hpp"
 #include "vtla/pretrain/tactile_mae.hpp"
 #include "vtla/pretrain/vision_language.hpp"
+#include "vtla/train/metrics_log.hpp"
 
 namespace vtla::pretrain {
 namespace {
@@ -135,6 +138,44 @@ TEST_F(Stages, TactileMaeThenAlignmentProduceTheTactileTowers) {
   const std::string w = error_of([&] { align_tactile(wrong, registry()); });
   EXPECT_NE(w.find("the model expects"), std::string::npos) << w;
   EXPECT_NE(w.find("clip_text.safetensors"), std::string::npos) << w;
+}
+
+// The CLI's stage on 1 process and on 2 ranks (--nproc 2), 3 steps of a global batch of 6: the same
+// losses and gradient norms at every step (within 1e-5 relative: only the summation order of the
+// gathered features and averaged gradients differs), the same tower, and one run's files.
+TEST_F(Stages, TwoRanksGiveTheOneProcessLossesForTheVisionAndMaeStages) {
+  struct Case {
+    std::string stage, data, run;
+    std::vector<std::string> columns;  // the stage's own metrics.csv columns
+  };
+  for (const Case& c : {Case{"vision --arch clip", "corpus", "vision_clip", {"retrieval_image_to_text", "retrieval_text_to_image", "logit_scale"}},
+                        Case{"tactile-mae", "objtac2", "tactile_mae", {"universal_prob", "mean_patch_loss"}}}) {
+    std::vector<train::MetricsRow> rows[2];
+    TensorMap towers[2];
+    std::vector<std::string> files[2];
+    for (int nproc : {1, 2}) {
+      const fs::path out = dir_ / ("dp" + std::to_string(nproc) + "_" + c.run);
+      run(std::string(VTLA_CLI) + " pretrain " + c.stage + " --data " + (dir_ / c.data).string() + " --out " + out.string() +
+          " --steps 3 --batch 6 --seed 5 --threads 1 --quiet --nproc " + std::to_string(nproc) +
+          " --set train.log_every=1 --set train.validation.batches=1 --set train.validation.fraction=0.34 > /dev/null");
+      rows[nproc - 1] = train::MetricsLog((out / "runs" / c.run / "metrics.csv").string(), 1 << 30, c.columns).rows();
+      const std::string file = c.run == "tactile_mae" ? "tac_vit_mae.safetensors" : "clip_vision.safetensors";
+      towers[nproc - 1] = load_tensors((out / file).string());
+      for (const auto& e : fs::recursive_directory_iterator(out))
+        files[nproc - 1].push_back(fs::relative(e.path(), out).string());
+      std::sort(files[nproc - 1].begin(), files[nproc - 1].end());
+    }
+    EXPECT_EQ(files[0], files[1]) << c.stage << ": rank 0 alone writes, the files of one run";
+    ASSERT_EQ(rows[0].size(), 3u) << c.stage;
+    ASSERT_EQ(rows[1].size(), 3u) << c.stage;
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(rows[0][i].loss, rows[1][i].loss, 1e-5 * std::abs(rows[0][i].loss)) << c.stage << " step " << i + 1;
+      EXPECT_NEAR(rows[0][i].grad_norm, rows[1][i].grad_norm, 1e-5 * rows[0][i].grad_norm) << c.stage << " step " << i + 1;
+    }
+    EXPECT_NEAR(rows[0][2].val_loss, rows[1][2].val_loss, 1e-5 * std::abs(rows[0][2].val_loss)) << c.stage;
+    ASSERT_EQ(towers[0].size(), towers[1].size());
+    for (const auto& [k, v] : towers[0]) EXPECT_TRUE(torch::allclose(v, towers[1].at(k), 1e-4, 1e-5)) << c.stage << ": " << k;
+  }
 }
 
 }  // namespace

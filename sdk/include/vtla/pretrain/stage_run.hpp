@@ -6,8 +6,12 @@
 // no-decay group (1-D parameters and temperatures get no weight decay, as open_clip), atomic
 // step checkpoints of the stage's modules and optimiser state, metrics.csv and loss.png. The
 // stage's own loop draws its batches from (seed, step), so a resumed run repeats an uninterrupted
-// one. Single process: the stages do not run data-parallel yet (the gather they would use is
-// vtla/train/contrastive.hpp's gather_features).
+// one. Data parallel (`--nproc N`, or torchrun's variables as `vtla train` reads them): every rank
+// draws the same global batch and takes its contiguous slice (rank() * B / world() onwards), the
+// gradients are averaged over the ranks before clipping, rank 0 alone writes the run directory,
+// checkpoints and weights files, and the others wait for it (rank0_done). A contrastive stage
+// gathers its features over the ranks (vtla/train/contrastive.hpp's gather_features, through
+// group()), so its loss and gradients are the 1-process ones on the global batch.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -22,8 +26,14 @@
 #include "vtla/core/config.hpp"
 #include "vtla/core/tensor_map.hpp"
 #include "vtla/export.hpp"
+#include "vtla/train/dist_env.hpp"
 #include "vtla/train/metrics_log.hpp"
 #include "vtla/train/recipe.hpp"
+
+namespace vtla::train {
+class GradientBuckets;
+class ProcessGroup;
+}  // namespace vtla::train
 
 namespace vtla::pretrain {
 
@@ -39,6 +49,7 @@ struct VTLA_API StageOptions {
   uint64_t seed = 0;
   int threads = 0;                     // 0 = the config's runtime.threads
   bool resume = false;
+  train::DistributedOptions distributed;  // world 1: a single process
 };
 
 struct VTLA_API StageProgress {
@@ -85,8 +96,23 @@ class VTLA_API StageRun {
   // The state dict of one added module, or of all ("" -> name.tensor), detached copies.
   TensorMap state(const std::string& module = "") const;
 
+  // Data parallel. In a single process rank 0 of 1, local() is the identity and group() null.
+  int rank() const noexcept { return options_.distributed.enabled() ? options_.distributed.rank : 0; }
+  int world() const noexcept { return options_.distributed.enabled() ? options_.distributed.world : 1; }
+  bool rank0() const noexcept { return rank() == 0; }
+  // This rank's contiguous slice of a global batch (the batch is a multiple of world(), checked).
+  std::vector<int64_t> local(const std::vector<int64_t>& global) const;
+  std::vector<std::string> local(const std::vector<std::string>& global) const;
+  train::ProcessGroup* group() const noexcept { return group_.get(); }  // after begin(); null alone
+  // The mean over the ranks of a per-rank mean (the global batch's, with equal slices).
+  double mean(double local_value, int64_t step);
+  // Rank 0 alone did something (validation, a file): the other ranks wait here until it is done.
+  void rank0_done(const std::string& what, int64_t step);
+
  private:
   void write_checkpoint(int64_t done);
+  void connect();  // joins the job: same resume step on every rank, rank 0's initial weights
+  std::vector<torch::Tensor> all_tensors();  // parameters and buffers of every module, free parameters
   StageOptions options_;
   std::string stage_, run_dir_, config_path_;
   ConfigNode config_;
@@ -107,6 +133,8 @@ class VTLA_API StageRun {
   int64_t window_samples_ = 0;
   double last_lr_ = 0;
   std::chrono::steady_clock::time_point step_started_{};
+  std::unique_ptr<train::ProcessGroup> group_;
+  std::unique_ptr<train::GradientBuckets> buckets_;
 };
 
 }  // namespace vtla::pretrain

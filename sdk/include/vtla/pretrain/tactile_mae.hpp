@@ -8,7 +8,9 @@
 // `.end` over the run (0 -> 0.75). Frames come from ObjTac (every sensor present), split by
 // object for validation. It writes <out>/tac_vit_mae.safetensors (the tower: what the `tac-vit`
 // init source loads), tac_vit_mae_decoder.safetensors (the decoder, which the alignment stage
-// keeps training) and, in the run directory, reconstructions.png.
+// keeps training) and, in the run directory, reconstructions.png. With options.distributed it is
+// one rank of a data-parallel job (stage_run.hpp): masks and sensor rows are drawn for the global
+// batch and each rank takes its slice; rank 0 alone validates and writes the files.
 #include <cstdint>
 #include <string>
 

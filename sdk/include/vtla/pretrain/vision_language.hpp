@@ -8,6 +8,9 @@
 // clip_vision.safetensors (the names the `pretrained-siglip` / `pretrained-clip` init sources
 // load) and the matching <arch>_text.safetensors (text tower + temperature), and measures
 // zero-shot retrieval on the corpus' held-out images at every validation step and at the end.
+// With options.distributed (world > 1) it is one rank of a data-parallel job (stage_run.hpp): the
+// features are gathered over the ranks, and rank 0 alone validates and writes the files (the
+// other ranks' results hold no retrieval score and no file names).
 #include <cstdint>
 #include <string>
 
