@@ -126,6 +126,7 @@ void add_pretrain_command(CLI::App& app) {
   auto* mc = pre->add_subcommand("tactile-mae", "Tac-ViT: a masked autoencoder on ObjTac's tactile images -> tac_vit_mae.safetensors");
   add_common(mc, *m, "ObjTac folder (vtla datagen objtac)");
   mc->add_option("--init", m->options.init, "A tower to start from (e.g. <weights>/clip_vision.safetensors, as AnyTouch starts from CLIP)");
+  mc->add_option("--demos", m->options.demos, "Demonstration file (vtla datagen demos) whose tactile frames join the training frames (repeatable)");
   add_data_parallel(mc, *m);
   mc->callback([m] {
     m->options.config = stage_config(m->options.config, "tactile_mae.yaml");
@@ -133,9 +134,9 @@ void add_pretrain_command(CLI::App& app) {
     auto bar = std::make_shared<ProgressBar>("steps");
     const auto r = pretrain::pretrain_tactile_mae(m->options, default_registry(), progress_of(*m, bar));
     if (m->options.distributed.rank != 0) return;  // rank 0 reports for the job
-    std::printf("%s: steps %lld..%lld in %.0f s on %lld frames (%lld held out)\n", r.tower_file.c_str(),
-                static_cast<long long>(r.first_step), static_cast<long long>(r.steps), r.wall_s,
-                static_cast<long long>(r.train_frames), static_cast<long long>(r.val_frames));
+    std::printf("%s: steps %lld..%lld in %.0f s on %lld frames (%lld of them from demonstrations; %lld held out)\n",
+                r.tower_file.c_str(), static_cast<long long>(r.first_step), static_cast<long long>(r.steps), r.wall_s,
+                static_cast<long long>(r.train_frames), static_cast<long long>(r.demo_frames), static_cast<long long>(r.val_frames));
     std::printf("held-out masked-patch MSE %.5f; predicting the mean patch: %.5f (%.1f%% of it)\n", r.val_loss,
                 r.mean_patch_loss, 100 * r.val_loss / r.mean_patch_loss);
   });

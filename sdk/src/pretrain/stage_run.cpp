@@ -97,6 +97,11 @@ int64_t StageRun::begin() {
   for (const auto& d : options_.data) data.push_back(scalar(d));
   record.run.set("stage", scalar(stage_));
   record.run.set("data", data);
+  if (!options_.demos.empty()) {
+    ConfigNode demos = ConfigNode::sequence();
+    for (const auto& d : options_.demos) demos.push_back(scalar(d));
+    record.run.set("demos", demos);
+  }
   record.run.set("init", scalar(options_.init.empty() ? "default" : options_.init));
   record.run.set("seed", scalar(std::to_string(options_.seed)));
   if (rank0()) {  // the other ranks read the run directory rank 0 prepared (a shared file system)

@@ -70,8 +70,14 @@ TactileMaeResult pretrain_tactile_mae(const StageOptions& options, PluginRegistr
   const ObjTacSplit split = split_by_object(data, recipe.val_fraction, options.seed);
   TouchSetOptions to;
   to.tactile_size = static_cast<int>(tower.image_size());
-  const TouchSet train_set = load_touch_set(data, split.train, to), val_set = load_touch_set(data, split.val, to);
+  TouchSet train_set = load_touch_set(data, split.train, to);
+  const TouchSet val_set = load_touch_set(data, split.val, to);
   TactileMaeResult result;
+  if (!options.demos.empty()) {
+    const TouchSet demo_set = load_demo_touch_set(options.demos, to);
+    result.demo_frames = demo_set.size();
+    append_touch_set(train_set, demo_set);
+  }
   result.train_frames = train_set.size(), result.val_frames = val_set.size();
 
   auto as_float = [](const torch::Tensor& u8) { return u8.permute({0, 3, 1, 2}).to(torch::kFloat) / 127.5 - 1.0; };

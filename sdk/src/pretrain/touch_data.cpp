@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "vtla/core/error.hpp"
+#include "vtla/data/episodes.hpp"
 #include "vtla/objtac/sensors.hpp"
 
 namespace vtla::pretrain {
@@ -74,6 +75,64 @@ TouchSet load_touch_set(const ObjTacDataset& data, const std::vector<TrialRef>& 
   set.tactile = torch::from_blob(tactile.data(), {N, S, S, 3}, torch::kByte).clone();
   if (V > 0) set.video = torch::from_blob(video.data(), {N, V, V, 3}, torch::kByte).clone();
   return set;
+}
+
+TouchSet load_demo_touch_set(const std::vector<std::string>& files, const TouchSetOptions& o) {
+  const int64_t S = o.tactile_size;
+  std::vector<uint8_t> tactile;
+  TouchSet set;
+  for (const std::string& file : files) {
+    const EpisodeReader reader(file);
+    int64_t groups = 0, before = set.size();
+    for (const std::string& demo : reader.demos()) {
+      const Episode ep = reader.read(demo, false);
+      for (const auto& [group, forces] : ep.tactile) {
+        ++groups;
+        const int64_t T = forces.dim(0), n = forces.dim(1);
+        const ObjTacSensorLayout* match = nullptr;
+        for (const ObjTacSensor& s : objtac_sensors())
+          if (objtac_sensor_layout(s.name).layout.total_taxels() == n) match = &objtac_sensor_layout(s.name);
+        if (!match) {
+          std::string known;
+          for (const ObjTacSensor& s : objtac_sensors())
+            known += (known.empty() ? "" : ", ") + s.name + " " + std::to_string(objtac_sensor_layout(s.name).layout.total_taxels());
+          throw Error(file + ": /data/" + demo + "/obs/tactile/" + group,
+                      "has " + std::to_string(n) + " taxels, the layout of no ObjTac sensor has as many (" + known + ")");
+        }
+        const tactile::PadGeometry& touched = match->layout.pads[static_cast<size_t>(match->pad)];
+        for (int64_t t = 0; t < T; t += std::max<int64_t>(o.stride, 1)) {
+          int64_t first = 0;  // the pad's first taxel in the group's row
+          for (const tactile::PadGeometry& pad : match->layout.pads) {
+            const float* p = forces.row(t) + 3 * first;
+            first += pad.taxels();
+            if (pad.rows != touched.rows || pad.cols != touched.cols) continue;
+            if (total_fz(p, pad.taxels()) <= o.contact_n) continue;
+            tactile::Image img;
+            try {
+              img = objtac_tactile_image(match->sensor.name, p, pad.taxels(), static_cast<int>(S));
+            } catch (const Error& e) {
+              throw e.with_context(file + ": /data/" + demo + "/obs/tactile/" + group + " step " + std::to_string(t));
+            }
+            tactile.insert(tactile.end(), img.data.begin(), img.data.end());
+            set.object.push_back(-1);
+            set.sensor.push_back(match->sensor.name);
+          }
+        }
+      }
+    }
+    if (groups == 0) throw Error(file, "has no tactile observations (/data/<demo>/obs/tactile/<group>)");
+    if (set.size() == before)
+      throw Error(file, "has no tactile frames in contact (total normal force of a pad > " + std::to_string(o.contact_n) + " N)");
+  }
+  set.tactile = torch::from_blob(tactile.data(), {set.size(), S, S, 3}, torch::kByte).clone();
+  return set;
+}
+
+void append_touch_set(TouchSet& set, const TouchSet& more) {
+  if (set.video.defined() || more.video.defined()) throw Error("append_touch_set", "frames with video cannot be appended");
+  set.tactile = torch::cat({set.tactile, more.tactile});
+  set.object.insert(set.object.end(), more.object.begin(), more.object.end());
+  set.sensor.insert(set.sensor.end(), more.sensor.begin(), more.sensor.end());
 }
 
 }  // namespace vtla::pretrain

@@ -10,12 +10,14 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 
 #include <torch/torch.h>
 
 #include "build_registry.hpp"
 #include "error_of.hpp"
 #include "vtla/core/tensor_io.hpp"
+#include "vtla/data/episodes.hpp"
 #include "vtla/policy/policy.hpp"
 #include "vtla/pretrain/alignment.hpp"
 #include "vtla/pretrain/tactile_mae.hpp"
@@ -138,6 +140,48 @@ TEST_F(Stages, TactileMaeThenAlignmentProduceTheTactileTowers) {
   const std::string w = error_of([&] { align_tactile(wrong, registry()); });
   EXPECT_NE(w.find("the model expects"), std::string::npos) << w;
   EXPECT_NE(w.find("clip_text.safetensors"), std::string::npos) << w;
+}
+
+// A demonstration file of `T` steps with one tactile group of `taxels` taxels; `press(t, taxel)` is
+// the normal force.
+void write_demos(const std::string& path, int64_t T, int64_t taxels, const std::function<float(int64_t, int64_t)>& press) {
+  Episode ep;
+  ep.state = FloatArray({T, 2}, std::vector<float>(static_cast<size_t>(T * 2), 0.f));
+  ep.actions = FloatArray({T, 2}, std::vector<float>(static_cast<size_t>(T * 2), 0.f));
+  std::vector<float> f(static_cast<size_t>(T * taxels * 3), 0.f);
+  for (int64_t t = 0; t < T; ++t)
+    for (int64_t k = 0; k < taxels; ++k) f[static_cast<size_t>((t * taxels + k) * 3 + 2)] = press(t, k);
+  ep.tactile["gripper"] = FloatArray({T, taxels, 3}, std::move(f));
+  ep.attrs.task = "pick_place_gripper";
+  EpisodeWriter w(path);
+  w.append(ep);
+  w.finish();
+}
+
+// --demos: the gripper's two 9 x 6 pads become paxini_gripper frames, every 2nd step (the stride),
+// in contact only; a group no ObjTac sensor's layout fits is refused, naming it.
+TEST_F(Stages, TactileMaeTakesTheTactileFramesOfDemonstrations) {
+  const std::string demos = (dir_ / "demos.h5").string();
+  // Steps 0..5; the left pad (taxels 0..53) presses from step 2, the right pad (54..107) at step 4.
+  write_demos(demos, 6, 108, [](int64_t t, int64_t k) { return (k < 54 ? t >= 2 : t == 4) ? 0.5f : 0.f; });
+  StageOptions m = options("tactile_mae.yaml", "objtac2", "demo_mae", 2);
+  m.overrides.push_back("train.validation.fraction=0.34");
+  const TactileMaeResult plain = pretrain_tactile_mae(m, registry());
+  m.out = (dir_ / "demo_mae2").string();
+  m.demos = {demos};
+  const TactileMaeResult with = pretrain_tactile_mae(m, registry());
+  EXPECT_EQ(with.demo_frames, 3);  // step 2: the left pad; step 4: both (steps 1, 3, 5 skipped)
+  EXPECT_EQ(with.train_frames, plain.train_frames + 3);
+  EXPECT_EQ(with.val_frames, plain.val_frames);
+
+  const std::string odd = (dir_ / "odd_demos.h5").string();
+  write_demos(odd, 3, 7, [](int64_t, int64_t) { return 1.f; });
+  m.out = (dir_ / "demo_mae3").string();
+  m.demos = {odd};
+  const std::string e = error_of([&] { pretrain_tactile_mae(m, registry()); });
+  EXPECT_NE(e.find("odd_demos.h5"), std::string::npos) << e;
+  EXPECT_NE(e.find("obs/tactile/gripper"), std::string::npos) << e;
+  EXPECT_NE(e.find("7 taxels"), std::string::npos) << e;
 }
 
 // The CLI's stage on 1 process and on 2 ranks (--nproc 2), 3 steps of a global batch of 6: the same

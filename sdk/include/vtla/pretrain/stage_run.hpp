@@ -44,6 +44,7 @@ struct VTLA_API StageOptions {
   std::string out;                     // weights directory: the stage writes its file(s) here
   std::string run_dir;                 // "" = <out>/runs/<stage>
   std::vector<std::string> data;       // the stage's data folders
+  std::vector<std::string> demos;      // tactile-mae: demonstration files whose tactile frames join the training frames
   std::string init;                    // a weights file the trained tower starts from ("" = the stage's default)
   int64_t steps = 0, batch = 0;        // 0 = the recipe's
   uint64_t seed = 0;

@@ -26,6 +26,7 @@ namespace vtla::pretrain {
 struct VTLA_API TactileMaeResult {
   std::string tower_file, decoder_file, run_dir;
   int64_t first_step = 0, steps = 0, train_frames = 0, val_frames = 0;
+  int64_t demo_frames = 0;  // of train_frames, from options.demos
   double last_loss = 0, val_loss = 0;
   double mean_patch_loss = 0;  // validation MSE of predicting the training set's mean patch everywhere
   double wall_s = 0;
@@ -33,6 +34,9 @@ struct VTLA_API TactileMaeResult {
 
 // options.data[0] is the ObjTac folder; options.init, when set, a weights file the tower starts
 // from (AnyTouch starts from CLIP: the pretrained-clip tower, PI-resized to the tactile patch).
+// options.demos (--demos F.h5, repeatable): demonstration files whose tactile frames join the
+// training frames, each pad rendered as an ObjTac frame of the sensor with its layout (the
+// gripper's two pads as paxini_gripper frames); validation stays on ObjTac's held-out objects.
 VTLA_API TactileMaeResult pretrain_tactile_mae(const StageOptions& options, PluginRegistry& registry,
                                                const StageProgressFn& progress = {});
 
