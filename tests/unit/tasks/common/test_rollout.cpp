@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <mutex>
 
 #include <opencv2/videoio.hpp>
@@ -140,11 +141,11 @@ TEST(Rollout, ThrowingEpisodeIsRecordedNotAborted) {
   const auto plan = plan_episodes(t, {"can"}, 4, 9);
   PoolSpec spec;
   spec.workers = 2;
-  int envs_made = 0;
+  std::map<int, int> envs_made;  // per worker
   std::mutex mu;
-  spec.make_env = [&](int) {
+  spec.make_env = [&](int worker) {
     std::lock_guard<std::mutex> g(mu);
-    ++envs_made;
+    ++envs_made[worker];
     return make_env(t, eef, false);
   };
   spec.make_controller = [&](int) { return std::make_unique<FlakyController>(plan[1].seed); };
@@ -161,7 +162,11 @@ TEST(Rollout, ThrowingEpisodeIsRecordedNotAborted) {
   EXPECT_EQ(got[0].metrics.failure, "timeout after 12 steps");
   EXPECT_EQ(got[3].metrics.failure, "timeout after 12 steps");
   EXPECT_EQ(got[3].metrics.episode, 3);
-  EXPECT_GE(envs_made, 3);  // the worker whose episode threw started afresh
+  // The worker whose episode threw started afresh: it made a second environment (whichever worker
+  // that was, and however many episodes the other one took on a loaded machine).
+  int most = 0;
+  for (const auto& [worker, n] : envs_made) most = std::max(most, n);
+  EXPECT_EQ(most, 2);
 }
 
 TEST(Rollout, SetupErrorsEndTheRunAndEarlyStop) {
