@@ -33,6 +33,13 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 ConfigNode scalar(const std::string& v) { return ConfigNode::scalar(v); }
 
+// Rank r's contiguous part [r n / w, (r + 1) n / w) of a global batch.
+template <typename T>
+std::vector<T> slice_of(const std::vector<T>& global, int rank, int world) {
+  const size_t n = global.size(), w = static_cast<size_t>(world), r = static_cast<size_t>(rank);
+  return {global.begin() + static_cast<std::ptrdiff_t>(r * n / w), global.begin() + static_cast<std::ptrdiff_t>((r + 1) * n / w)};
+}
+
 }  // namespace
 
 StageRun::StageRun(const StageOptions& options, std::string stage, std::vector<std::string> extra_columns,
@@ -263,16 +270,10 @@ std::vector<torch::Tensor> StageRun::all_tensors() {
   return out;
 }
 
-std::vector<int64_t> StageRun::local(const std::vector<int64_t>& global) const {
-  if (world() == 1) return global;
-  const size_t n = global.size(), w = static_cast<size_t>(world()), r = static_cast<size_t>(rank());
-  return {global.begin() + static_cast<std::ptrdiff_t>(r * n / w), global.begin() + static_cast<std::ptrdiff_t>((r + 1) * n / w)};
-}
+std::vector<int64_t> StageRun::local(const std::vector<int64_t>& global) const { return slice_of(global, rank(), world()); }
 
 std::vector<std::string> StageRun::local(const std::vector<std::string>& global) const {
-  if (world() == 1) return global;
-  const size_t n = global.size(), w = static_cast<size_t>(world()), r = static_cast<size_t>(rank());
-  return {global.begin() + static_cast<std::ptrdiff_t>(r * n / w), global.begin() + static_cast<std::ptrdiff_t>((r + 1) * n / w)};
+  return slice_of(global, rank(), world());
 }
 
 double StageRun::mean(double local_value, int64_t step) {
