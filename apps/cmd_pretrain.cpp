@@ -1,9 +1,9 @@
 // vtla pretrain vision | tactile-mae, and vtla align: the representation-learning stages that
 // produce the encoders the variants' `init:` sources name (docs/representations.md). Each writes
 // its weights file into --out (the weights directory) and its run (config.yaml, metrics.csv,
-// loss.png, checkpoints/) into --out/runs/<stage>; --resume continues a run. `vtla pretrain
-// vision` and `tactile-mae` run data-parallel with --nproc N (local ranks) or as one rank of a
-// torchrun job (its environment), as `vtla train` does.
+// loss.png, checkpoints/) into --out/runs/<stage>; --resume continues a run. Every stage runs
+// data-parallel with --nproc N (local ranks) or as one rank of a torchrun job (its environment),
+// as `vtla train` does.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -147,10 +147,13 @@ void add_align_command(CLI::App& app) {
   auto* c = app.add_subcommand("align", "SA-ViT: Tac-ViT aligned with vision and language on ObjTac -> sa_vit.safetensors");
   add_common(c, *a, "ObjTac folder with two sensors (vtla datagen objtac)");
   c->add_option("--init", a->options.init, "The tower to align (default: tac_vit_mae.safetensors from the weights search)");
+  add_data_parallel(c, *a);
   c->callback([a] {
     a->options.config = stage_config(a->options.config, "align.yaml");
+    if (launched_ranks(*a, "vtla align")) return;
     auto bar = std::make_shared<ProgressBar>("steps");
     const auto r = pretrain::align_tactile(a->options, default_registry(), progress_of(*a, bar));
+    if (a->options.distributed.rank != 0) return;  // rank 0 reports for the job
     std::printf("%s: steps %lld..%lld in %.0f s on %lld frames of %lld objects (%lld frames of %lld objects held out)\n",
                 r.tower_file.c_str(), static_cast<long long>(r.first_step), static_cast<long long>(r.steps), r.wall_s,
                 static_cast<long long>(r.train_frames), static_cast<long long>(r.train_objects),

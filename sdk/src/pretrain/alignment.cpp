@@ -22,6 +22,7 @@
 #include "vtla/policy/pretrained_weights.hpp"
 #include "vtla/pretrain/mae.hpp"
 #include "vtla/train/contrastive.hpp"
+#include "vtla/train/process_group.hpp"
 
 namespace fs = std::filesystem;
 
@@ -102,6 +103,8 @@ AlignmentResult align_tactile(const StageOptions& options, PluginRegistry& regis
     throw Error(options.config, "pretrain.vision gives " + std::to_string(vision->output_width()) +
                                     "-wide features, pretrain.text " + std::to_string(E));
   // AnyTouch's touch output: projection(post_layernorm(CLS)); the tower gives the post-normed tokens.
+  // The projection and the cross-sensor head start from the seed, like every other module.
+  torch::manual_seed(stage_seed(options.seed, 0, 30));
   auto projection = std::make_shared<torch::nn::LinearImpl>(torch::nn::LinearOptions(tower.width(), E).bias(false));
   torch::nn::Linear head(E, 1);
   std::shared_ptr<MaeDecoder> decoder;
@@ -162,15 +165,27 @@ AlignmentResult align_tactile(const StageOptions& options, PluginRegistry& regis
   result.first_step = run.begin();
   result.run_dir = run.run_dir();
 
-  auto touch = [&](const TouchSet& s, const std::vector<int64_t>& idx, double universal, uint64_t seed) {
-    const torch::Tensor images = as_float(s.tactile.index_select(0, torch::tensor(idx, torch::kLong)));
-    const torch::Tensor tokens = tower.encode(images, {}, tower.sensor_rows(s, idx, universal, seed));
+  // Data parallel: a step's random draws (sensor rows, masks) are made for the global batch `idx`
+  // and each rank encodes its slice [from, from + n) (all of it by default, and in one process).
+  auto slice = [](const std::vector<int64_t>& idx, int64_t from, int64_t n) {
+    return std::vector<int64_t>(idx.begin() + from, idx.begin() + from + (n < 0 ? static_cast<int64_t>(idx.size()) - from : n));
+  };
+  auto touch = [&](const TouchSet& s, const std::vector<int64_t>& idx, double universal, uint64_t seed, int64_t from = 0,
+                   int64_t n = -1) {
+    const std::vector<int64_t> mine = slice(idx, from, n);
+    const torch::Tensor images = as_float(s.tactile.index_select(0, torch::tensor(mine, torch::kLong)));
+    const torch::Tensor rows = tower.sensor_rows(s, idx, universal, seed).narrow(0, from, static_cast<int64_t>(mine.size()));
+    const torch::Tensor tokens = tower.encode(images, {}, rows);
     return projection->forward(tokens.select(1, 0));  // the class token
   };
-  auto mae = [&](const TouchSet& s, const std::vector<int64_t>& idx, double universal, uint64_t seed) {
-    const torch::Tensor images = as_float(s.tactile.index_select(0, torch::tensor(idx, torch::kLong)));
-    const PatchMasking m = random_masking(images.size(0), tower.patches(), mask_ratio, seed);
-    const torch::Tensor tokens = tower.encode(images, m.keep, tower.sensor_rows(s, idx, universal, seed + 1));
+  auto mae = [&](const TouchSet& s, const std::vector<int64_t>& idx, double universal, uint64_t seed, int64_t from = 0,
+                 int64_t n = -1) {
+    const std::vector<int64_t> mine = slice(idx, from, n);
+    const int64_t k = static_cast<int64_t>(mine.size());
+    const torch::Tensor images = as_float(s.tactile.index_select(0, torch::tensor(mine, torch::kLong)));
+    PatchMasking m = random_masking(static_cast<int64_t>(idx.size()), tower.patches(), mask_ratio, seed);
+    m.keep = m.keep.narrow(0, from, k), m.removed = m.removed.narrow(0, from, k);
+    const torch::Tensor tokens = tower.encode(images, m.keep, tower.sensor_rows(s, idx, universal, seed + 1).narrow(0, from, k));
     return masked_patch_mse(decoder->forward(tokens, m.keep, tokens.size(1) - m.keep.size(1)), patchify(images, tower.patch()),
                             m.removed);
   };
@@ -234,6 +249,12 @@ AlignmentResult align_tactile(const StageOptions& options, PluginRegistry& regis
   result.touch_to_text_chance = 1.0 / static_cast<double>(std::max<size_t>(val_ix.objects.size(), 1));
 
   const int64_t batch = std::min<int64_t>(recipe.batch, static_cast<int64_t>(train_ix.objects.size()));
+  if (batch % run.world() != 0)
+    throw Error(options.data[0], "its " + std::to_string(train_ix.objects.size()) + " training objects make alignment batches of " +
+                                     std::to_string(batch) + " distinct objects, which do not divide over " +
+                                     std::to_string(run.world()) + " ranks (set train.batch to a multiple of the ranks, or fewer ranks)");
+  const int64_t mine = batch / run.world(), from = run.rank() * mine;                  // this rank's alignment rows
+  const int64_t pairs = recipe.batch / run.world(), pairs_from = run.rank() * pairs;  // and cross-sensor pairs
   for (int64_t step = result.first_step; step < recipe.steps; ++step) {
     std::mt19937_64 rng(stage_seed(options.seed, step));
     const double universal = p0 + (p1 - p0) * static_cast<double>(step) / static_cast<double>(std::max<int64_t>(recipe.steps - 1, 1));
@@ -245,35 +266,47 @@ AlignmentResult align_tactile(const StageOptions& options, PluginRegistry& regis
       const std::vector<int64_t> objs = sample_without_replacement(train_ix.objects, batch, rng);
       std::vector<int64_t> idx;
       for (int64_t o : objs) idx.push_back(pick(train_ix.by_object.at(o), rng));
+      // Video and text features are fixed (frozen towers): every rank reads the global rows; the
+      // touch features are gathered, so the loss is the global batch's on every rank.
       const torch::Tensor ti = torch::tensor(idx, torch::kLong);
-      loss = train::trimodal_loss(train_video.index_select(0, ti), text_feat.index_select(0, torch::tensor(objs, torch::kLong)),
-                                  touch(train_set, idx, universal, stage_seed(options.seed, step, 2)), scale, tri);
+      torch::Tensor t = touch(train_set, idx, universal, stage_seed(options.seed, step, 2), from, mine);
+      if (train::ProcessGroup* group = run.group())
+        t = train::gather_features(t, *group, "the touch features of step " + std::to_string(step));
+      loss = train::trimodal_loss(train_video.index_select(0, ti), text_feat.index_select(0, torch::tensor(objs, torch::kLong)), t,
+                                  scale, tri);
       tri_value = loss.item<double>();
-      if (decoder) {
-        const torch::Tensor m = mae(train_set, idx, universal, stage_seed(options.seed, step, 3));
-        mae_value = m.item<double>();
+      if (decoder) {  // a per-rank mean over equal slices: the ranks' average is the global one
+        const torch::Tensor m = mae(train_set, idx, universal, stage_seed(options.seed, step, 3), from, mine);
+        mae_value = run.mean(m.item<double>(), step);
         loss = loss + w_mae * m;
       }
     } else {
       auto [a, c, l] = cross_pairs(train_ix, recipe.batch, rng);
       if (a.empty()) throw Error(options.data[0], "no training object was felt by both " + sensors[0] + " and " + sensors[1]);
-      const torch::Tensor bce = train::cross_sensor_bce(touch(train_set, a, universal, stage_seed(options.seed, step, 4)),
-                                                        touch(train_set, c, universal, stage_seed(options.seed, step, 5)),
-                                                        torch::tensor(l), head);
-      cross_value = bce.item<double>();
+      const std::vector<float> my_labels(l.begin() + pairs_from, l.begin() + pairs_from + pairs);
+      const torch::Tensor bce =
+          train::cross_sensor_bce(touch(train_set, a, universal, stage_seed(options.seed, step, 4), pairs_from, pairs),
+                                  touch(train_set, c, universal, stage_seed(options.seed, step, 5), pairs_from, pairs),
+                                  torch::tensor(my_labels), head);
+      cross_value = run.mean(bce.item<double>(), step);
       loss = w_cross * bce;
     }
     const double norm = run.step(step, loss, [&] { train::clamp_logit_scale_(scale); });
     double val = -1, t2t = std::nan("");
     if (run.validating(step)) {
-      result.val_loss = val = validate(&result.touch_to_text, &result.cross_sensor_accuracy);
-      t2t = result.touch_to_text;
+      if (run.rank0()) {
+        result.val_loss = val = validate(&result.touch_to_text, &result.cross_sensor_accuracy);
+        t2t = result.touch_to_text;
+      }
+      run.rank0_done("the validation", step);
     }
-    result.last_loss = loss.item<double>();
+    result.last_loss = cross_step ? w_cross * cross_value : tri_value + (decoder ? w_mae * mae_value : 0.0);
     run.end_step(step, result.last_loss, norm, static_cast<int64_t>(cross_step ? 2 * recipe.batch : batch), val,
                  {tri_value, mae_value, cross_value, t2t, scale.item<double>()});
     result.steps = step + 1;
   }
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (!run.rank0()) return result;  // rank 0 measures and writes the file
   if (result.first_step >= recipe.steps) result.val_loss = validate(&result.touch_to_text, &result.cross_sensor_accuracy);
 
   TensorMap tower_state = run.state("tower");

@@ -2,8 +2,8 @@
 // vision-language corpus and a two-sensor synthetic ObjTac. SigLIP and CLIP towers that the
 // variants' init sources load (through the PI-resize at the tactile blocks' patch size), exact
 // resume, the tactile MAE (from the CLIP tower), alignment, every variant composing from the
-// produced weights, the bad inputs the stages name, and `--nproc 2` runs of the vision and MAE
-// stages that give the 1-process losses.
+// produced weights, the bad inputs the stages name, and `--nproc 2` runs of every stage that give
+// the 1-process losses.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -184,26 +184,27 @@ TEST_F(Stages, TactileMaeTakesTheTactileFramesOfDemonstrations) {
   EXPECT_NE(e.find("7 taxels"), std::string::npos) << e;
 }
 
-// The CLI's stage on 1 process and on 2 ranks (--nproc 2), 3 steps of a global batch of 6: the same
-// losses and gradient norms at every step (within 1e-5 relative: only the summation order of the
+// The CLI's stage on 1 process and on 2 ranks (--nproc 2), 3 steps of a global batch of 6 (align:
+// 2 training objects, then 6 cross-sensor pairs, then 2 objects): the same losses and gradient norms at every step (within 1e-5 relative: only the summation order of the
 // gathered features and averaged gradients differs), the same tower, and one run's files.
-TEST_F(Stages, TwoRanksGiveTheOneProcessLossesForTheVisionAndMaeStages) {
+TEST_F(Stages, TwoRanksGiveTheOneProcessLossesForEveryStage) {
   struct Case {
     std::string stage, data, run;
     std::vector<std::string> columns;  // the stage's own metrics.csv columns
   };
   for (const Case& c : {Case{"vision --arch clip", "corpus", "vision_clip", {"retrieval_image_to_text", "retrieval_text_to_image", "logit_scale"}},
-                        Case{"tactile-mae", "objtac2", "tactile_mae", {"universal_prob", "mean_patch_loss"}}}) {
+                        Case{"tactile-mae", "objtac2", "tactile_mae", {"universal_prob", "mean_patch_loss"}},
+                        Case{"align", "objtac2", "align", {"trimodal_loss", "mae_loss", "cross_sensor_loss", "touch_to_text_top1", "logit_scale"}}}) {
     std::vector<train::MetricsRow> rows[2];
     TensorMap towers[2];
     std::vector<std::string> files[2];
     for (int nproc : {1, 2}) {
       const fs::path out = dir_ / ("dp" + std::to_string(nproc) + "_" + c.run);
-      run(std::string(VTLA_CLI) + " pretrain " + c.stage + " --data " + (dir_ / c.data).string() + " --out " + out.string() +
+      run(std::string(VTLA_CLI) + (c.stage == "align" ? " " : " pretrain ") + c.stage + " --data " + (dir_ / c.data).string() + " --out " + out.string() +
           " --steps 3 --batch 6 --seed 5 --threads 1 --quiet --nproc " + std::to_string(nproc) +
           " --set train.log_every=1 --set train.validation.batches=1 --set train.validation.fraction=0.34 > /dev/null");
       rows[nproc - 1] = train::MetricsLog((out / "runs" / c.run / "metrics.csv").string(), 1 << 30, c.columns).rows();
-      const std::string file = c.run == "tactile_mae" ? "tac_vit_mae.safetensors" : "clip_vision.safetensors";
+      const std::string file = c.run == "tactile_mae" ? "tac_vit_mae.safetensors" : c.run == "align" ? "sa_vit.safetensors" : "clip_vision.safetensors";
       towers[nproc - 1] = load_tensors((out / file).string());
       for (const auto& e : fs::recursive_directory_iterator(out))
         files[nproc - 1].push_back(fs::relative(e.path(), out).string());

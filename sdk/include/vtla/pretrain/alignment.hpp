@@ -12,6 +12,10 @@
 // instead: anchors felt by one sensor, candidates felt by the other — the same object (label 1)
 // or another (label 0), half each — scored by L2-normalised anchor * candidate -> Linear(D, 1) ->
 // BCE, weighted 0.1. Held-out objects measure touch -> text retrieval. Writes <out>/sa_vit.safetensors.
+// With options.distributed it is one rank of a data-parallel job (stage_run.hpp): each rank encodes
+// its slice of the objects (or pairs) of a step, the touch features are gathered for the tri-modal
+// loss (the frozen towers' video and text features are read globally), and rank 0 alone validates
+// and writes; the batch of distinct objects must divide over the ranks.
 #include <cstdint>
 #include <string>
 
