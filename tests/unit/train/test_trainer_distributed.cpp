@@ -1,8 +1,8 @@
 // `vtla train` as a data-parallel job, end to end on recorded demonstrations (`vtla datagen demos`,
 // 3 episodes). A small Diffusion Policy variant with the deterministic regression head (its loss
 // draws no noise) and every camera augmentation on: 2 ranks on the same global batch give the
-// 1-process losses and gradient norms within 1e-5 (relative) over the first 3 steps and within 5e-2
-// over all 20 (and its validation losses), both through
+// 1-process losses within 1e-5 at each of 20 steps (and its validation losses and, within 1e-5 of
+// the weights, every weight), both through
 // `--nproc 2` and through two processes started by hand with torchrun's variables — where rank 1's
 // --out is a path nobody can create, so it cannot have written into the run. A 2-rank run resumes
 // exactly; a killed rank fails the job within the timeout with a message naming it; bad input is
@@ -99,7 +99,7 @@ class DistributedTrainer : public testing::Test {
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
-  // `vtla train` on the small regression variant: a constant 1e-3 rate, clipping at 0.05 (active:
+  // `vtla train` on the small regression variant: a constant 1e-4 rate, clipping at 0.05 (active:
   // the gradient norm is above it), crop + rotation + colour jitter, validation at steps 10 and 20.
   static std::vector<std::string> command(const std::string& out, int64_t steps, const std::vector<std::string>& more = {},
                                           int64_t batch = 4) {
@@ -109,12 +109,13 @@ class DistributedTrainer : public testing::Test {
                                   "--set", "policy.action_head={type: action_head.regression, horizon: 16, action_dim: 10, cond_dim: 74, hidden: [64, 64]}",
                                   // One observation step keeps the 2 ranks' arithmetic close to one process's:
                                   // on some CPUs bit for bit, on others (BLAS kernels blocked by the batch's
-                                  // rows) within 1e-7 (relative) at step 1. This 20-step run at a constant 1e-3 amplifies
-                                  // such a difference, as it does a 1e-6 change of the learning rate, about
-                                  // 3x per step: 1e-7 at step 5, 1e-4 at step 10, 2e-3 at step 20 (AMD EPYC).
+                                  // rows) within 1e-7 (relative). Adam moves a weight whose gradient is near zero
+                                  // by up to the rate per step either way, so such a difference grows with the
+                                  // rate: at a constant 1e-3 about 3x per step (2e-3 in the loss at step 20 on
+                                  // an AMD EPYC), at 1e-4 not at all (2e-7 at step 20, weights within 6e-6).
                                   "--set", "policy.observation.history=1", "--set", "policy.fusion.history=1",
                                   "--set", "train.n_obs_steps=1",
-                                  "--set", "train.schedule={type: constant, peak_lr: 1.0e-3, warmup_steps: 0}",
+                                  "--set", "train.schedule={type: constant, peak_lr: 1.0e-4, warmup_steps: 0}",
                                   "--set", "train.clip_grad_norm=0.05",
                                   "--set", "train.augment={crop_scale: 0.9, rotate_deg: 5, brightness: 0.3, contrast: 0.4, saturation: 0.5, wrist_cameras: [images/wrist]}",
                                   "--set", "train.validation.every=10", "--set", "train.validation.batches=1"};
@@ -147,29 +148,25 @@ class DistributedTrainer : public testing::Test {
     return MetricsLog((dir_ / run / "metrics.csv").string(), 1 << 30).rows();
   }
 
-  // Same run, another summation order. A wrong gradient average (a rank's own gradient, a sum, a
-  // bucket left out) changes the global gradient norm at step 1 by far more than 1e-5; rounding
-  // differences grow chaotically afterwards (see command()), so later steps get 5e-2.
+  // Same run, another summation order: losses within 1e-5 at every step, validation losses within
+  // 1e-5 (relative). A wrong gradient average (a rank's own gradient, a sum, a bucket left out)
+  // changes the global gradient norm at step 1 by far more than 1e-5; later gradient norms get 1e-3
+  // (a norm sums squares of near-zero gradients too: 3e-4 seen at step 20).
   static void expect_same_losses(const std::string& a, const std::string& b) {
     const auto x = rows(a), y = rows(b);
     ASSERT_EQ(x.size(), 20u) << a;
     ASSERT_EQ(y.size(), 20u) << b;
-    auto near = [](double u, double v, double rel) { return std::abs(u - v) <= rel * std::max(1e-3, std::abs(u)); };
     double worst = 0;
     for (size_t i = 0; i < x.size(); ++i) {
-      const double rel = x[i].step <= 3 ? 1e-5 : 5e-2;
       EXPECT_EQ(x[i].step, y[i].step);
-      EXPECT_TRUE(near(x[i].loss, y[i].loss, rel)) << a << " vs " << b << " at step " << x[i].step << ": loss " << x[i].loss
-                                                   << " vs " << y[i].loss << " (relative tolerance " << rel << ")";
-      EXPECT_TRUE(near(x[i].grad_norm, y[i].grad_norm, rel)) << a << " vs " << b << " at step " << x[i].step << ": gradient norm "
-                                                             << x[i].grad_norm << " vs " << y[i].grad_norm << " (relative tolerance " << rel << ")";
+      EXPECT_NEAR(x[i].loss, y[i].loss, 1e-5) << a << " vs " << b << " at step " << x[i].step;
+      EXPECT_NEAR(x[i].grad_norm, y[i].grad_norm, (x[i].step <= 3 ? 1e-5 : 1e-3) * x[i].grad_norm)
+          << a << " vs " << b << " at step " << x[i].step;
       EXPECT_EQ(x[i].val_loss >= 0, y[i].val_loss >= 0);
-      if (x[i].val_loss >= 0)
-        EXPECT_TRUE(near(x[i].val_loss, y[i].val_loss, rel)) << a << " vs " << b << " at step " << x[i].step << ": validation loss "
-                                                             << x[i].val_loss << " vs " << y[i].val_loss;
-      worst = std::max(worst, std::abs(x[i].loss - y[i].loss) / std::max(1e-3, std::abs(x[i].loss)));
+      if (x[i].val_loss >= 0) EXPECT_NEAR(x[i].val_loss, y[i].val_loss, 1e-5 * std::max(1.0, x[i].val_loss));
+      worst = std::max(worst, std::abs(x[i].loss - y[i].loss));
     }
-    std::cout << a << " vs " << b << ": largest relative loss difference over 20 steps " << worst << "\n";
+    std::cout << a << " vs " << b << ": largest loss difference over 20 steps " << worst << "\n";
   }
 
   static fs::path dir_;
@@ -202,25 +199,22 @@ TEST_F(DistributedTrainer, TwoRanksGiveTheLossesOfOneProcess) {
   expect_same_losses("one", "hand");
 
   // The two 2-rank runs are the same computation: bitwise-equal weights. One process sums the
-  // gradient in another order; Adam divides by sqrt(v), so a weight whose gradient is near zero (a
-  // norm layer's bias, a conv weight before a norm) moves by rounding, up to the rate per step. So:
-  // 95% of the weights within 1e-3 (one step's rate) of the 1-process run; measured 0.5% (raw) and
-  // 0.1% (EMA) beyond it on an AMD EPYC (a wrong gradient average moves most of them).
+  // gradient in another order: every weight within 1e-4 of its run (6e-6 seen; a wrong gradient
+  // average moves most of them by more than 1e-3).
   for (const char* file : {"raw_weights.safetensors", "weights.safetensors"}) {
     const TensorMap a = load_tensors((dir_ / "nproc/checkpoints/20" / file).string());
     const TensorMap b = load_tensors((dir_ / "hand/checkpoints/20" / file).string());
     const TensorMap c = load_tensors((dir_ / "one/checkpoints/20" / file).string());
     ASSERT_EQ(a.size(), b.size());
-    int64_t off = 0, total = 0;
+    double largest = 0;
     for (const auto& [k, v] : a) {
       EXPECT_TRUE(v.equal(b.at(k))) << file << ": " << k;
-      if (!v.is_floating_point()) continue;
-      off += ((v - c.at(k)).abs() > 1e-3).sum().item<int64_t>();
-      total += v.numel();
+      if (!v.is_floating_point() || v.numel() == 0) continue;
+      const double d = (v - c.at(k)).abs().max().item<double>();
+      EXPECT_LT(d, 1e-4) << file << ": " << k;
+      largest = std::max(largest, d);
     }
-    const double fraction = static_cast<double>(off) / static_cast<double>(std::max<int64_t>(total, 1));
-    std::cout << file << ": " << off << " of " << total << " weights differ from the 1-process run by more than 1e-3\n";
-    EXPECT_LT(fraction, 0.05) << file;
+    std::cout << file << ": largest difference from the 1-process run " << largest << "\n";
   }
   // Only rank 0 wrote: the run directory holds one run's files.
   std::vector<std::string> names;
