@@ -112,7 +112,6 @@ class VTLA_API StageRun {
 
  private:
   void write_checkpoint(int64_t done);
-  void connect();  // joins the job: same resume step on every rank, rank 0's initial weights
   std::vector<torch::Tensor> all_tensors();  // parameters and buffers of every module, free parameters
   StageOptions options_;
   std::string stage_, run_dir_, config_path_;
