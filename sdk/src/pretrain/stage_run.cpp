@@ -1,5 +1,6 @@
 // The shared run machinery of the representation-learning stages (stage_run.hpp).
 #include "vtla/pretrain/stage_run.hpp"
+#include "train/data_parallel.hpp"
 
 #include <torch/serialize.h>
 #include <torch/torch.h>
@@ -14,9 +15,7 @@
 #include "vtla/policy/threading.hpp"
 #include "vtla/train/batch_sampler.hpp"
 #include "vtla/train/checkpoint.hpp"
-#include "vtla/train/grad_buckets.hpp"
 #include "vtla/train/optimizer.hpp"
-#include "vtla/train/process_group.hpp"
 #include "vtla/train/run_config.hpp"
 
 namespace fs = std::filesystem;
@@ -63,6 +62,7 @@ StageRun::StageRun(const StageOptions& options, std::string stage, std::vector<s
   set_threads(threads > 0 ? threads : 1);
   run_dir_ = options_.run_dir.empty() ? (fs::path(options_.out) / "runs" / stage_).string() : options_.run_dir;
   train::BatchSampler::check_world(recipe_.batch, world());
+  dp_ = std::make_unique<train::DataParallel>(options_.distributed);
   if (!rank0()) progress_ = {};  // rank 0 reports for the job
 }
 
@@ -137,8 +137,12 @@ int64_t StageRun::begin() {
   optimizer_ = train::make_optimizer(groups, recipe_.optimizer, recipe_.schedule.at(0));
 
   if (rank0()) train::remove_stale_temporaries(run_dir_);
-  // Joining waits for every rank, so rank 0 has prepared the run directory when the others read it.
-  if (world() > 1) group_ = std::make_unique<train::ProcessGroup>(options_.distributed);
+  // Joining waits for every rank, so rank 0 has prepared the run directory when the others read it;
+  // every rank takes rank 0's initial weights, then a resumed run's checkpoint.
+  {
+    torch::NoGradGuard no_grad;
+    dp_->connect(all_tensors());
+  }
   int64_t step0 = 0;
   if (options_.resume)
     if (const auto last = train::latest_step_dir(run_dir_, kStageCheckpointFiles)) {
@@ -168,17 +172,7 @@ int64_t StageRun::begin() {
         throw Error(opt, std::string("cannot restore the optimiser state: ") + e.what_without_backtrace());
       }
     }
-  if (group_) {
-    // Rank 0's step on every rank, then how many differ: all ranks reach one verdict.
-    const double step0_of_rank0 = group_->allreduce_sum(rank0() ? static_cast<double>(step0) : 0.0, "the resume step check");
-    const double differing = group_->allreduce_sum(step0_of_rank0 != static_cast<double>(step0) ? 1.0 : 0.0, "the resume step check");
-    if (differing > 0)
-      throw Error("vtla " + stage_, std::to_string(static_cast<int64_t>(differing)) + " rank(s) resume from another step than rank 0's " +
-                                        std::to_string(static_cast<int64_t>(step0_of_rank0)) +
-                                        ": every rank must read the same run directory (--out on a shared file system)");
-    torch::NoGradGuard no_grad;
-    group_->broadcast_from_rank0(all_tensors(), "the broadcast of rank 0's initial weights");
-  }
+  dp_->check_same_step(step0);
   if (rank0())
     log_ = std::make_unique<train::MetricsLog>((fs::path(run_dir_) / "metrics.csv").string(), options_.resume ? step0 : -1,
                                                extra_columns_);
@@ -197,10 +191,7 @@ double StageRun::step(int64_t step, const torch::Tensor& loss, const std::functi
                                       " (checkpoints up to the last one are kept; lower the learning rate?)");
   optimizer_->zero_grad();
   loss.backward();
-  if (group_) {  // every gradient becomes its mean over the ranks, before clipping sees it
-    if (!buckets_) buckets_ = std::make_unique<train::GradientBuckets>(trainable_, options_.distributed.bucket_mb);
-    buckets_->average(*group_, "the gradient all-reduce of step " + std::to_string(step));
-  }
+  dp_->average_gradients(trainable_, step);  // every gradient becomes its mean over the ranks, before clipping sees it
   const double norm = train::clip_grad_norm(trainable_, recipe_.clip_grad_norm);
   if (!std::isfinite(norm))
     throw Error("vtla " + stage_, "a gradient is not finite at step " + std::to_string(step));
@@ -276,13 +267,10 @@ std::vector<std::string> StageRun::local(const std::vector<std::string>& global)
   return slice_of(global, rank(), world());
 }
 
-double StageRun::mean(double local_value, int64_t step) {
-  if (!group_) return local_value;
-  return group_->allreduce_sum(local_value, "the loss all-reduce of step " + std::to_string(step)) / world();
-}
+train::ProcessGroup* StageRun::group() const noexcept { return dp_->group(); }
 
-void StageRun::rank0_done(const std::string& what, int64_t step) {
-  if (group_) group_->rank0_done(what + " at step " + std::to_string(step));
-}
+double StageRun::mean(double local_value, int64_t step) { return dp_->mean(local_value, step); }
+
+void StageRun::rank0_done(const std::string& what, int64_t step) { dp_->rank0_done(what, step); }
 
 }  // namespace vtla::pretrain

@@ -15,9 +15,14 @@ void DataParallel::check_samples(size_t train_samples, const std::string& where)
 
 void DataParallel::connect(Policy& policy) {
   if (!o_.enabled()) return;
-  group_ = std::make_unique<ProcessGroup>(o_);
   std::vector<torch::Tensor> state;
   for (const auto& [name, t] : policy.state_dict()) state.push_back(t);  // sorted by name: the same order on every rank
+  connect(state);
+}
+
+void DataParallel::connect(const std::vector<torch::Tensor>& state) {
+  if (!o_.enabled()) return;
+  group_ = std::make_unique<ProcessGroup>(o_);
   group_->broadcast_from_rank0(state, "the broadcast of rank 0's initial weights");
 }
 

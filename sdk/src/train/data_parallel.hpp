@@ -32,6 +32,9 @@ class DataParallel {
   // Joins the group (after the local checks, so a bad input fails before any rank waits) and
   // gives every rank rank 0's initial weights and buffers.
   void connect(Policy& policy);
+  // The same for any model: `state` holds the same tensors in the same order on every rank.
+  void connect(const std::vector<torch::Tensor>& state);
+  ProcessGroup* group() const noexcept { return group_.get(); }  // after connect(); null alone
   // Every rank resumes from the same step (they must see the same run directory).
   void check_same_step(int64_t step);
 

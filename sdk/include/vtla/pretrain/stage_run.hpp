@@ -31,7 +31,7 @@
 #include "vtla/train/recipe.hpp"
 
 namespace vtla::train {
-class GradientBuckets;
+class DataParallel;
 class ProcessGroup;
 }  // namespace vtla::train
 
@@ -104,7 +104,7 @@ class VTLA_API StageRun {
   // This rank's contiguous slice of a global batch (the batch is a multiple of world(), checked).
   std::vector<int64_t> local(const std::vector<int64_t>& global) const;
   std::vector<std::string> local(const std::vector<std::string>& global) const;
-  train::ProcessGroup* group() const noexcept { return group_.get(); }  // after begin(); null alone
+  train::ProcessGroup* group() const noexcept;  // after begin(); null alone
   // The mean over the ranks of a per-rank mean (the global batch's, with equal slices).
   double mean(double local_value, int64_t step);
   // Rank 0 alone did something (validation, a file): the other ranks wait here until it is done.
@@ -133,8 +133,7 @@ class VTLA_API StageRun {
   int64_t window_samples_ = 0;
   double last_lr_ = 0;
   std::chrono::steady_clock::time_point step_started_{};
-  std::unique_ptr<train::ProcessGroup> group_;
-  std::unique_ptr<train::GradientBuckets> buckets_;
+  std::unique_ptr<train::DataParallel> dp_;  // the trainer's: the group, the gradient average, rank 0's turns
 };
 
 }  // namespace vtla::pretrain
