@@ -4,10 +4,12 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "commands.hpp"
 #include "progress_bar.hpp"
+#include "vtla/tasks/action_noise.hpp"
 #include "vtla/tasks/task.hpp"
 #include "vtla/tasks/pool.hpp"
 #include "vtla/core/error.hpp"
@@ -20,6 +22,7 @@ struct DemoArgs {
   std::string task = "pick_place_gripper", out, objects;
   int n = 0, workers = 0;
   uint64_t seed = 0;
+  tasks::ActionNoise noise;
   bool no_render = false, quiet = false;
 };
 
@@ -46,14 +49,19 @@ void demos(const DemoArgs& a) {
   // The paper's counts: 40 per object, 54 per peg (the task file's demos_per_object).
   const int n = a.n > 0 ? a.n : task.demos_per_object * static_cast<int>(chosen.size());
   const auto effector = tasks::make_effector(task, default_registry());
-  EpisodeWriter writer(a.out, {"mujoco 2.2 " + task.name + " (scripted expert)", 0});
+  std::string source = "mujoco 2.2 " + task.name + " (scripted expert";
+  if (a.noise.position_std > 0)
+    source += ", action noise " + (std::ostringstream() << a.noise.position_std).str() + " m over " +
+              (std::ostringstream() << a.noise.correlation_steps).str() + " steps";
+  EpisodeWriter writer(a.out, {source + ")", 0});
   // Failed demonstrations are not kept: plan up to 3n episodes and stop at n successes.
   const std::vector<tasks::EpisodePlan> plan = tasks::plan_episodes(task, chosen, 3 * n, a.seed);
   tasks::PoolSpec spec;
   spec.workers = a.workers > 0 ? a.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   spec.record = true;
   spec.make_env = [&](int) { return tasks::make_env(task, effector, !a.no_render); };
-  spec.make_controller = [](int) { return tasks::make_expert({true, 0, 3}); };
+  const tasks::ActionNoise noise = a.noise;
+  spec.make_controller = [noise](int) { return tasks::with_action_noise(tasks::make_expert({true, 0, 3}), noise); };
   ProgressBar bar("demos");
   int kept = 0, tried = 0;
   int64_t steps = 0;
@@ -89,6 +97,12 @@ void add_datagen_demos(CLI::App& datagen) {
   c->add_option("--objects", a->objects, "Comma-separated object ids (default: the task's training objects)");
   c->add_option("--workers", a->workers, "Worker threads, each with its own environment (default: the hardware threads)")
       ->check(CLI::Range(1, 256));
+  c->add_option("--action-noise", a->noise.position_std,
+                "Std [m] of a drifting offset on the executed TCP position; the expert's clean actions are recorded (DART)")
+      ->check(CLI::Range(0.0, 0.1));
+  c->add_option("--noise-steps", a->noise.correlation_steps, "Control steps over which the action noise decorrelates")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e6));
   c->add_flag("--no-render", a->no_render, "Record without camera images");
   c->add_flag("--quiet", a->quiet, "No progress bar");
   c->callback([a] { demos(*a); });
