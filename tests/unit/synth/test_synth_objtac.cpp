@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "skip_without_egl.hpp"
 #include "synth_test_util.hpp"
 #include "error_of.hpp"
 #include "vtla/objtac/probe.hpp"
@@ -111,11 +112,10 @@ TEST(ObjTacSynth, TouchProcessPressesSlidesAndIsDeterministic) {
   for (float v : a.tactile.forces.data) EXPECT_NEAR(v * 10.0, std::round(v * 10.0), 1e-3);
 }
 
-using vtla::test::egl_available;
 using vtla::test::slurp;
 
 TEST(ObjTacSynth, DatagenCliWritesAReadableObjTac) {
-  if (!egl_available()) GTEST_SKIP() << "no EGL on this machine: datagen needs it for the video";
+  SKIP_WITHOUT_EGL();  // datagen needs it for the video
   const fs::path root = fs::path(VTLA_BINARY_DIR) / "objtac_synth_test";
   const fs::path out = root / "objtac_s002", again = root / "objtac_again";
   fs::remove_all(out);

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "skip_without_egl.hpp"
 #include "synth_test_util.hpp"
 #include "error_of.hpp"
 #include "vtla/objtac/probe.hpp"
@@ -26,7 +27,6 @@ namespace fs = std::filesystem;
 const std::string kVtla = std::string(VTLA_BINARY_DIR) + "/bin/vtla";
 const fs::path kRoot = fs::path(VTLA_BINARY_DIR) / "objtac_sensors_test";
 
-using vtla::test::egl_available;
 using vtla::test::slurp;
 
 // Runs a command line; returns its exit status and its stdout + stderr.
@@ -62,7 +62,7 @@ TEST(ObjTacSensorsSynth, TouchProcessCarriesTheHandFingertip) {
 }
 
 TEST(ObjTacSensorsSynth, DatagenTwoSensorsOnThreeObjects) {
-  if (!egl_available()) GTEST_SKIP() << "no EGL on this machine: datagen needs it for the video";
+  SKIP_WITHOUT_EGL();  // datagen needs it for the video
   const fs::path two = kRoot / "two", one = kRoot / "one";
   fs::remove_all(two);
   fs::remove_all(one);

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "error_of.hpp"
+#include "skip_without_egl.hpp"
 #include "vtla/data/vl_corpus.hpp"
 #include "vtla/synth/vl_corpus.hpp"
 
@@ -53,16 +54,6 @@ bool names_a_colour(const std::string& caption) {
   }
   return false;
 }
-
-#define SKIP_WITHOUT_EGL()                                                                   \
-  do {                                                                                       \
-    try {                                                                                    \
-      synth::VlStudio probe({16});                                                           \
-    } catch (const sim::EglError& e) {                                                       \
-      if (e.unavailable()) GTEST_SKIP() << "EGL unavailable on this machine: " << e.what(); \
-      throw;                                                                                 \
-    }                                                                                        \
-  } while (0)
 
 TEST(VlCorpus, RelationsAreJudgedOnTheCamera) {
   VlCamera front;  // looking along +y from the front, above

@@ -57,7 +57,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 TEST(ControlLoopTask, LoopControllerPacesEpisodesInRealTime) {
   const TaskConfig t = short_task(30);
-  SKIP_WITHOUT_EGL(t);
+  SKIP_WITHOUT_EGL();
   auto env = make_env(t, make_effector(t, registry()), true);
   int flushed = 0;
   int64_t flushed_ticks = 0;
@@ -100,7 +100,7 @@ TEST(ControlLoopTask, LoopControllerPacesEpisodesInRealTime) {
 
 TEST(ControlLoopTask, SlowPolicyHoldsTheLastCommandUntilTheEpisodeEnds) {
   const TaskConfig t = short_task(40);
-  SKIP_WITHOUT_EGL(t);
+  SKIP_WITHOUT_EGL();
   auto env = make_env(t, make_effector(t, registry()), true);
   auto policy = tiny_policy();
   env->reset("can", 3, 0);
@@ -122,7 +122,7 @@ TEST(ControlLoopTask, SlowPolicyHoldsTheLastCommandUntilTheEpisodeEnds) {
 
 TEST(ControlLoopTask, RolloutCommandRunsTheControlLoop) {
   const TaskConfig t = short_task(5);
-  SKIP_WITHOUT_EGL(t);
+  SKIP_WITHOUT_EGL();
   const fs::path dir = fs::temp_directory_path() / ("vtla_rollout_loop_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const std::string base = kVtla + " rollout --task " + kTask + " --policy " + kVariant +

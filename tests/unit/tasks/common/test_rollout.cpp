@@ -219,7 +219,7 @@ TEST(Rollout, PlotAndStripWithoutRendering) {
 
 TEST(Rollout, VideoHasOneFramePerStep) {
   const TaskConfig t = short_task(15);
-  SKIP_WITHOUT_EGL(t);
+  SKIP_WITHOUT_EGL();
   const fs::path dir = temp_dir("rollout_video");
   PoolSpec spec;
   spec.workers = 2;
@@ -253,7 +253,7 @@ std::shared_ptr<Policy> tiny_policy(const std::string& variant) {
 
 TEST(Rollout, PolicyControllerReplansEveryKSteps) {
   const TaskConfig t = short_task(23);
-  SKIP_WITHOUT_EGL(t);
+  SKIP_WITHOUT_EGL();
   auto env = make_env(t, make_effector(t, registry()), true);
   PolicyController c(tiny_policy(kVariant), {4, 2, 0});
   EXPECT_EQ(c.execute_horizon(), 4);
@@ -275,7 +275,7 @@ TEST(Rollout, PolicyControllerReplansEveryKSteps) {
 TEST(Rollout, PolicyWithObservationHistoryObservesTheStepsBeforeEachReplan) {
   // Diffusion Policy's two observation steps (the DP presets), with the regression head.
   const TaskConfig t = short_task(23);
-  SKIP_WITHOUT_EGL(t);
+  SKIP_WITHOUT_EGL();
   auto env = make_env(t, make_effector(t, registry()), true);
   PolicyOptions o;
   o.random_init = true;
@@ -353,7 +353,7 @@ TEST(Rollout, RolloutCommandWritesAtomicOutputs) {
 
 TEST(Rollout, LearnedPolicyRolloutEndToEnd) {
   const TaskConfig t = short_task(5);
-  SKIP_WITHOUT_EGL(t);
+  SKIP_WITHOUT_EGL();
   const fs::path dir = temp_dir("rollout_policy");
   const std::string base = kVtla + " rollout --task " + kTask + " --episodes 2 --max-steps 12 --execute-horizon 5 --flow-steps 2 "
                            "--random-init --threads 1 --quiet --out " + (dir / "run").string();
