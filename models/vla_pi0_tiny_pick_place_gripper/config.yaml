@@ -44,6 +44,13 @@ policy:
       vocab_size: 512
       width: 64
       max_length: 16
+      depth: 0
+      heads: 2
+      mlp_dim: 0
+      causal: true
+      pooling: tokens
+      activation: quick_gelu
+      projection: 0
       freeze: false
       init: scratch
   fusion:
@@ -99,7 +106,7 @@ policy:
       - left_finger_joint
       - right_finger_joint
 train:
-  steps: 15000
+  steps: 25000
   batch: 32
   n_obs_steps: 1
   optimizer:
@@ -132,7 +139,7 @@ train:
     batches: 4
   checkpoint:
     every: 2500
-    keep: 6
+    keep: 10
   log_every: 25
   loader:
     workers: 1
