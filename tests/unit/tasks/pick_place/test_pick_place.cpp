@@ -114,5 +114,31 @@ TEST(PickPlaceTask, DatagenDemosReadBack) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(PickPlaceTask, DatagenDemosWithActionNoise) {
+  // One demonstration without cameras, with and without --action-noise: the noisy file names the
+  // noise in /data@env and holds a successful demonstration (the labels' cleanliness is
+  // ActionNoise's unit test); out-of-range noise is refused before anything is written.
+  const auto dir = std::filesystem::temp_directory_path() / ("vtla_demos_noise_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto make = [&](const std::string& name, const std::string& extra) {
+    const std::string out = (dir / name).string();
+    const std::string cmd = kVtla + " datagen demos --task " + kTask + " --n 1 --seed 5 --no-render --quiet --out " + out + extra;
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return out;
+  };
+  EpisodeReader clean(make("clean.h5", "")), noisy(make("noisy.h5", " --action-noise 0.004 --noise-steps 8"));
+  EXPECT_EQ(clean.env().find("noise"), std::string::npos) << clean.env();
+  EXPECT_NE(noisy.env().find("action noise 0.004 m over 8 steps"), std::string::npos) << noisy.env();
+  ASSERT_EQ(noisy.demos().size(), 1u);
+  EXPECT_TRUE(noisy.attrs(noisy.demos()[0]).success);
+  EXPECT_GT(noisy.length(noisy.demos()[0]), 50);
+  // Out of range is refused by the command.
+  const std::string bad = kVtla + " datagen demos --task " + kTask + " --n 1 --no-render --quiet --action-noise -1 --out " +
+                          (dir / "bad.h5").string() + " 2>/dev/null";
+  EXPECT_NE(std::system(bad.c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.h5"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace vtla::tasks
