@@ -26,7 +26,8 @@ inline std::optional<std::string> egl_unavailable() {
 
 }  // namespace vtla::test
 
-#define SKIP_WITHOUT_EGL()                                                                       \
-  do {                                                                                           \
-    if (const auto why = ::vtla::test::egl_unavailable()) GTEST_SKIP() << "EGL unavailable on this machine: " << *why; \
+#define SKIP_WITHOUT_EGL()                                               \
+  do {                                                                   \
+    if (const auto why = ::vtla::test::egl_unavailable())                \
+      GTEST_SKIP() << "EGL unavailable on this machine: " << *why;       \
   } while (0)

@@ -21,6 +21,7 @@ class NoisyController : public Controller {
     if (!(noise_.correlation_steps >= 1.0) || !std::isfinite(noise_.correlation_steps))
       throw Error("action noise", "correlation_steps must be finite and >= 1, got " + std::to_string(noise_.correlation_steps));
     keep_ = std::exp(-1.0 / noise_.correlation_steps);
+    fresh_ = noise_.position_std * std::sqrt(1.0 - keep_ * keep_);
   }
 
   void reset(TaskEnv& env, uint64_t seed) override {
@@ -41,10 +42,9 @@ class NoisyController : public Controller {
     if (noise_.position_std == 0.0) return s;
     // A chunk's decoded command belongs to the chunk's frame, not to this step's state.
     if (s.command) throw Error("action noise", "the controller returns decoded commands (a learned policy?); noise perturbs actions only");
-    const double fresh = noise_.position_std * std::sqrt(1.0 - keep_ * keep_);
     Eigen::VectorXd executed = s.action;
     for (int i = 0; i < 3; ++i) {
-      offset_[i] = keep_ * offset_[i] + fresh * normal_(rng_);
+      offset_[i] = keep_ * offset_[i] + fresh_ * normal_(rng_);
       executed[i] += offset_[i];
     }
     s.command = env.effector().decode(executed.transpose(), env.robot_state())[0];
@@ -56,7 +56,8 @@ class NoisyController : public Controller {
  private:
   std::unique_ptr<Controller> inner_;
   ActionNoise noise_;
-  double keep_ = 0.0;  // the OU process's per-step correlation exp(-1 / correlation_steps)
+  double keep_ = 0.0;   // the OU process's per-step correlation exp(-1 / correlation_steps)
+  double fresh_ = 0.0;  // the std of each step's new draw, which keeps the stationary std at position_std
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   double offset_[3] = {0.0, 0.0, 0.0};
